@@ -37,7 +37,7 @@ pub struct ExecuteOptions<'a> {
 }
 
 /// Runs one chunk of one schedule.
-fn run_chunk(
+pub(crate) fn run_chunk(
     pool: &rayon::ThreadPool,
     config: &SweepConfig,
     schedule: usize,

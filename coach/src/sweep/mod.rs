@@ -2,9 +2,13 @@
 //! summarised with the papers' statistics, written out as tables and plots.
 
 pub(crate) mod check;
+pub(crate) mod chunk;
 pub(crate) mod config;
 
 pub use check::{MAX_CHUNK_TRIALS, MAX_LEARNER_TRIALS, MAX_SCHEDULES};
+pub use chunk::{
+    chunk_ids, compute_chunk, config_from_wire, config_to_wire, ChunkId, ChunkStore, Finished,
+};
 pub use config::{ScheduleConfig, SweepConfig, DEFAULT_TOML, MAX_CONFIG_BYTES, MAX_LEARNERS};
 pub(crate) mod execute;
 pub(crate) mod outdir;

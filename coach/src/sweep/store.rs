@@ -236,7 +236,7 @@ impl ResultsSink for ResultsWriter {
 }
 
 /// Checks that a chunk read back belongs to `config`.
-fn check_chunk(c: &Chunk, config: &SweepConfig) -> std::result::Result<(), String> {
+pub(crate) fn check_chunk(c: &Chunk, config: &SweepConfig) -> std::result::Result<(), String> {
     let s = config
         .schedules
         .get(c.schedule)
