@@ -58,6 +58,7 @@ pub fn py_tune<'py>(
                 resume,
                 stop: &stop,
                 progress: false,
+                evaluator: None,
             };
             let report = run(&config, &options)?;
             Ok(serde_json::to_string(&report).map_err(coachgym_coach::Error::from)?)

@@ -32,6 +32,7 @@ fn tune(
         resume,
         stop,
         progress: false,
+        evaluator: None,
     };
     run(c, &o)?;
     Ok(std::fs::read_to_string(out.join("report.json")).unwrap())
@@ -176,4 +177,44 @@ fn a_tuned_policy_file_runs_on_the_simulated_rig_and_loads_through_the_c_abi() {
         // SAFETY: a live handle from coachgym_create_from_file, destroyed once.
         unsafe { coachgym_destroy(ctl) };
     }
+}
+
+/// Evaluates candidates the way a Ray worker does: from the config as sent over the wire, one at a time.
+struct Worker(String, std::cell::Cell<usize>);
+
+impl coachgym_coach::tune::CandidateEvaluator for Worker {
+    fn evaluate(&self, search: usize, xs: &[Vec<f64>]) -> coachgym_coach::Result<Vec<f64>> {
+        self.1.set(self.1.get() + xs.len());
+        let c = coachgym_coach::tune::tune_config_from_wire(&self.0)?;
+        xs.iter()
+            .map(|x| coachgym_coach::tune::evaluate_candidate(&c, search, x, 1))
+            .collect()
+    }
+}
+
+#[test]
+fn tune_with_candidates_evaluated_elsewhere_writes_the_same_report_and_policy() {
+    let never = AtomicBool::new(false);
+    let c = config();
+    let (a, b) = (dir("local"), dir("external"));
+    let local = tune(&c, &a, 2, false, &never).unwrap();
+    let worker = Worker(
+        coachgym_coach::tune::tune_config_to_wire(&c).unwrap(),
+        std::cell::Cell::new(0),
+    );
+    let o = TuneOptions {
+        out: &b,
+        threads: 1,
+        resume: false,
+        stop: &never,
+        progress: false,
+        evaluator: Some(&worker),
+    };
+    run(&c, &o).unwrap();
+    let external = std::fs::read_to_string(b.join("report.json")).unwrap();
+    assert!(local == external, "report.json differs");
+    let policy = |d: &Path| std::fs::read(d.join("tuned-ball-return.policy.json")).unwrap();
+    assert_eq!(policy(&a), policy(&b));
+    // Every candidate of every search went to the worker: two searches of 3 generations of 4.
+    assert_eq!(worker.1.get(), 2 * 3 * 4);
 }

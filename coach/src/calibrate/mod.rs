@@ -175,6 +175,7 @@ pub fn run(fit: &Fit<'_>, o: &FitOptions<'_>) -> Result<Fitted> {
             bar: o.bar,
             describe: &describe,
             stop: o.stop,
+            external: None,
         };
         let out = minimise(&space, &settings, &objective, &options)?;
         evaluations = out.generations.len() * out.population;

@@ -78,6 +78,7 @@ pub fn run(a: TuneArgs) -> Result<()> {
         resume: a.resume,
         stop: &STOP,
         progress: !a.json && std::io::stderr().is_terminal(),
+        evaluator: None,
     };
     let report = crate::tune::run(&config, &options)?;
     if a.json {

@@ -28,6 +28,14 @@ pub trait Objective: Sync {
     fn evaluate(&self, x: &[f64]) -> Result<f64>;
 }
 
+/// Evaluates a whole generation's points somewhere else (Ray workers, one task per point) instead of
+/// [`Objective::evaluate`] on the pool. It must return, in order, exactly the values the objective gives at
+/// those points; CMA-ES then sees the same numbers, so the run is the same bits as a local one.
+pub trait Evaluate {
+    /// The objective at every point of `xs` (natural units), in the same order.
+    fn evaluate_all(&self, xs: &[Vec<f64>]) -> Result<Vec<f64>>;
+}
+
 /// CMA-ES settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -190,6 +198,8 @@ pub struct RunOptions<'a> {
     pub describe: &'a dyn Fn(f64) -> String,
     /// Set (by Ctrl-C) to stop after the running generation's checkpoint, with [`Error::Interrupted`].
     pub stop: &'a AtomicBool,
+    /// Evaluates each generation's candidates elsewhere instead of on `pool` (`None`: on `pool`).
+    pub external: Option<&'a dyn Evaluate>,
 }
 
 struct Adapter<'a, O: ?Sized> {
@@ -197,6 +207,8 @@ struct Adapter<'a, O: ?Sized> {
     objective: &'a O,
     penalty: f64,
     replay: Mutex<Option<HashMap<Vec<u64>, Candidate>>>,
+    /// Outside a replayed generation, record the sampled points (valued 0) instead of evaluating them.
+    asking: bool,
     seen: Mutex<Vec<Candidate>>,
     error: Mutex<Option<Error>>,
 }
@@ -220,6 +232,15 @@ impl<O: Objective + ?Sized> Adapter<'_, O> {
                  run without --resume to start over"
                     .into(),
             )),
+            None if self.asking => {
+                let x = self.space.from_unit(&u);
+                Ok(Candidate {
+                    u,
+                    x,
+                    value: 0.0,
+                    fitness: 0.0,
+                })
+            }
             None => {
                 let x = self.space.from_unit(&u);
                 let value = self.objective.evaluate(&x)?;
@@ -252,6 +273,93 @@ impl<O: Objective + ?Sized> ParallelObjectiveFunction for &Adapter<'_, O> {
     }
 }
 
+impl<'a, O: Objective + ?Sized> Adapter<'a, O> {
+    fn new(space: &'a Space, objective: &'a O, settings: &Settings, asking: bool) -> Self {
+        Self {
+            space,
+            objective,
+            penalty: settings.bound_penalty,
+            replay: Mutex::new(None),
+            asking,
+            seen: Mutex::new(Vec::new()),
+            error: Mutex::new(None),
+        }
+    }
+}
+
+/// A CMA-ES state at its start, sampling through `adapter`.
+fn build<'b, O: Objective + ?Sized>(
+    space: &Space,
+    settings: &Settings,
+    adapter: &'b Adapter<'_, O>,
+) -> Result<cmaes::CMAES<&'b Adapter<'b, O>>> {
+    let mut builder = CMAESOptions::new(space.init_unit(), settings.sigma)
+        .seed(settings.seed)
+        .max_generations(settings.generations)
+        .parallel_update(false);
+    if let Some(p) = settings.population {
+        builder = builder.population_size(p);
+    }
+    builder
+        .build(adapter)
+        .map_err(|e| Error::Config(format!("optimiser: CMA-ES refused its options: {e:?}")))
+}
+
+fn by_point(candidates: &[Candidate]) -> HashMap<Vec<u64>, Candidate> {
+    candidates.iter().map(|c| (bits(&c.u), c.clone())).collect()
+}
+
+/// The candidates of the generation after `done`, evaluated by `external`: a fresh CMA-ES replays `done`
+/// (CMA-ES is deterministic, so it reaches the running state) and samples the next generation, whose points
+/// go out in one batch. (`cmaes` has no ask/tell interface; replaying costs a few updates of a small state.)
+fn ask_and_evaluate<O: Objective + ?Sized>(
+    space: &Space,
+    settings: &Settings,
+    objective: &O,
+    done: &[Generation],
+    external: &dyn Evaluate,
+) -> Result<Vec<Candidate>> {
+    let adapter = Adapter::new(space, objective, settings, true);
+    let mut cma = build(space, settings, &adapter)?;
+    for g in done.iter().map(Some).chain([None]) {
+        *adapter.replay.lock().expect("replay lock") = g.map(|g| by_point(&g.candidates));
+        adapter.seen.lock().expect("seen lock").clear();
+        let _ = cma.next_parallel();
+        if let Some(e) = adapter.error.lock().expect("error lock").take() {
+            return Err(e);
+        }
+    }
+    let mut asked = std::mem::take(&mut *adapter.seen.lock().expect("seen lock"));
+    asked.sort_by(order);
+    let xs: Vec<Vec<f64>> = asked.iter().map(|c| c.x.clone()).collect();
+    let values = external.evaluate_all(&xs)?;
+    if values.len() != xs.len() {
+        return Err(Error::Argument(format!(
+            "the external evaluator returned {} values for {} candidates",
+            values.len(),
+            xs.len()
+        )));
+    }
+    asked
+        .into_iter()
+        .zip(values)
+        .map(|(c, value)| {
+            if value.is_nan() {
+                return Err(Error::Argument(format!(
+                    "the objective is NaN at {:?}",
+                    c.x
+                )));
+            }
+            let fitness = value + settings.bound_penalty * Space::outside2(&c.u);
+            Ok(Candidate {
+                value,
+                fitness,
+                ..c
+            })
+        })
+        .collect()
+}
+
 fn order(a: &Candidate, b: &Candidate) -> std::cmp::Ordering {
     a.fitness.total_cmp(&b.fitness).then_with(|| {
         a.u.iter()
@@ -282,24 +390,8 @@ pub fn minimise<O: Objective + ?Sized>(
         (true, Some(p)) if p.exists() => Checkpoint::load(p, &identity)?.generations,
         _ => Vec::new(),
     };
-    let adapter = Adapter {
-        space,
-        objective,
-        penalty: settings.bound_penalty,
-        replay: Mutex::new(None),
-        seen: Mutex::new(Vec::new()),
-        error: Mutex::new(None),
-    };
-    let mut builder = CMAESOptions::new(space.init_unit(), settings.sigma)
-        .seed(settings.seed)
-        .max_generations(settings.generations)
-        .parallel_update(false);
-    if let Some(p) = settings.population {
-        builder = builder.population_size(p);
-    }
-    let mut cma = builder
-        .build(&adapter)
-        .map_err(|e| Error::Config(format!("optimiser: CMA-ES refused its options: {e:?}")))?;
+    let adapter = Adapter::new(space, objective, settings, false);
+    let mut cma = build(space, settings, &adapter)?;
     let population = cma.parameters().lambda();
     let bar = options.bar;
     bar.set_length(settings.generations as u64);
@@ -308,12 +400,17 @@ pub fn minimise<O: Objective + ?Sized>(
     let termination = loop {
         let g = generations.len();
         let replaying = recorded.get(g);
-        *adapter.replay.lock().expect("replay lock") = replaying.map(|r| {
-            r.candidates
-                .iter()
-                .map(|c| (bits(&c.u), c.clone()))
-                .collect()
-        });
+        *adapter.replay.lock().expect("replay lock") = match (replaying, options.external) {
+            (Some(r), _) => Some(by_point(&r.candidates)),
+            (None, Some(external)) => Some(by_point(&ask_and_evaluate(
+                space,
+                settings,
+                objective,
+                &generations,
+                external,
+            )?)),
+            (None, None) => None,
+        };
         let done = options.pool.install(|| cma.next_parallel());
         if let Some(e) = adapter.error.lock().expect("error lock").take() {
             return Err(e);

@@ -11,7 +11,9 @@ mod driver;
 mod space;
 
 pub use checkpoint::{Checkpoint, FORMAT, VERSION};
-pub use driver::{minimise, Candidate, Generation, Objective, Outcome, RunOptions, Settings};
+pub use driver::{
+    minimise, Candidate, Evaluate, Generation, Objective, Outcome, RunOptions, Settings,
+};
 pub use space::{Dim, Scale, Space};
 
 #[cfg(test)]
@@ -75,6 +77,7 @@ mod tests {
             bar: &bar,
             describe: &describe,
             stop: &stop,
+            external: None,
         };
         let r = minimise(&space(), &settings, &bowl, &options);
         (r, bowl.0.load(Ordering::SeqCst))
@@ -105,6 +108,55 @@ mod tests {
         let a = run(1, None, false, None).0.unwrap();
         let b = run(2, None, false, None).0.unwrap();
         assert!(a == b, "1 and 2 threads differ");
+    }
+
+    /// Evaluates a generation's points outside the pool (backwards, to show the order does not matter).
+    struct Outside<'a>(&'a Bowl, AtomicUsize);
+
+    impl Evaluate for Outside<'_> {
+        fn evaluate_all(&self, xs: &[Vec<f64>]) -> crate::Result<Vec<f64>> {
+            self.1.fetch_add(1, Ordering::SeqCst);
+            let mut v = xs
+                .iter()
+                .rev()
+                .map(|x| self.0.evaluate(x))
+                .collect::<crate::Result<Vec<f64>>>()?;
+            v.reverse();
+            Ok(v)
+        }
+    }
+
+    #[test]
+    fn candidates_evaluated_outside_give_the_same_run() {
+        let local = run(2, None, false, None).0.unwrap();
+        let bowl = Bowl(AtomicUsize::new(0));
+        let outside = Outside(&bowl, AtomicUsize::new(0));
+        let (stop, bar, pool) = (
+            AtomicBool::new(false),
+            ProgressBar::hidden(),
+            pool(1).unwrap(),
+        );
+        let settings = Settings {
+            generations: 12,
+            ..Settings::default()
+        };
+        let options = RunOptions {
+            pool: &pool,
+            checkpoint: None,
+            resume: false,
+            identity: serde_json::json!({"test": "bowl"}),
+            bar: &bar,
+            describe: &|v| format!("{v}"),
+            stop: &stop,
+            external: Some(&outside),
+        };
+        let o = minimise(&space(), &settings, &bowl, &options).unwrap();
+        assert!(o == local, "the externally evaluated run differs");
+        assert_eq!(outside.1.load(Ordering::SeqCst), o.generations.len());
+        assert_eq!(
+            bowl.0.load(Ordering::SeqCst),
+            o.population * o.generations.len()
+        );
     }
 
     #[test]

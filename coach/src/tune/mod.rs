@@ -11,6 +11,7 @@ mod config;
 mod family;
 mod objective;
 mod plot;
+mod remote;
 mod report;
 
 pub use compare::{Comparison, Third};
@@ -19,6 +20,9 @@ pub use config::{
 };
 pub use family::{Param, SearchPolicy, Shape};
 pub use objective::{evaluate_policy, Measure, RetentionObjective, Score};
+pub use remote::{
+    evaluate_candidate, tune_config_from_wire, tune_config_to_wire, CandidateEvaluator,
+};
 pub use report::{text, TuneReport, FORMAT};
 
 use crate::optimise::{minimise, Outcome, RunOptions};
@@ -47,6 +51,9 @@ pub struct TuneOptions<'a> {
     pub stop: &'a AtomicBool,
     /// Draw progress bars on stderr.
     pub progress: bool,
+    /// Evaluates every generation's candidates elsewhere (Ray workers) instead of on the local pool
+    /// (`None`: locally). The report is the same bits either way.
+    pub evaluator: Option<&'a dyn CandidateEvaluator>,
 }
 
 /// Learners per results-file line of the tune's sweeps.
@@ -180,15 +187,8 @@ pub fn run(c: &TuneConfig, o: &TuneOptions<'_>) -> Result<TuneReport> {
             seed: c.optimiser.seed.wrapping_add(k as u64),
             ..c.optimiser.clone()
         };
-        let objective = RetentionObjective {
-            pool: &pool,
-            family: &s.policy,
-            coached,
-            options: options.clone(),
-            measure: measure.clone(),
-            seed: c.seed,
-            learners: c.learners,
-        };
+        let objective = remote::search_objective(c, k, &pool);
+        let external = o.evaluator.map(|e| remote::Search(e, k));
         let b = bar(
             o.progress,
             settings.generations as u64,
@@ -208,6 +208,9 @@ pub fn run(c: &TuneConfig, o: &TuneOptions<'_>) -> Result<TuneReport> {
             bar: &b,
             describe: &describe,
             stop: o.stop,
+            external: external
+                .as_ref()
+                .map(|e| e as &dyn crate::optimise::Evaluate),
         };
         let outcome = minimise(&space, &settings, &objective, &run);
         b.finish_and_clear();
