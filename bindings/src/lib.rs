@@ -3,10 +3,11 @@
 //!
 //! Each class wraps one Rust type: [`env::PyEnv`] an `AnyEnv`, [`vec_env::PyVecEnv`] a `VectorEnv` stepped on
 //! rayon, [`policy::PyPolicyFile`] a `PolicyFile`, [`policy::PyMlp`] an `Mlp`; [`rollout::py_rollouts`] runs
-//! `coach::rollout::rollouts`, [`sweep::py_sweep`] a whole `coach::sweep`, [`tune::py_tune`] a whole `coachgym tune`. The names Python shows (observation
+//! `coach::rollout::rollouts`, [`sweep::py_sweep`] a whole `coach::sweep`, [`tune::py_tune`] a whole `coachgym tune`; [`distributed`] the chunk and candidate seams `coachgym.distributed` schedules on Ray. The names Python shows (observation
 //! fields, trial kinds, paper protocols) come from the Rust constants. Rust errors arrive as the exceptions of
 //! [`error`], never as a crash of the interpreter.
 
+pub mod distributed;
 pub mod env;
 pub mod error;
 pub mod info;
@@ -70,6 +71,18 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rollout::py_rollouts, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(tune::py_tune, m)?)?;
+    m.add_class::<distributed::PySweepStore>()?;
+    for f in [
+        wrap_pyfunction!(distributed::sweep_wire_config, m)?,
+        wrap_pyfunction!(distributed::sweep_chunks, m)?,
+        wrap_pyfunction!(distributed::sweep_compute_chunk, m)?,
+        wrap_pyfunction!(distributed::tune_wire_config, m)?,
+        wrap_pyfunction!(distributed::tune_searches, m)?,
+        wrap_pyfunction!(distributed::tune_evaluate, m)?,
+        wrap_pyfunction!(distributed::tune_with, m)?,
+    ] {
+        m.add_function(f)?;
+    }
     m.add_function(wrap_pyfunction!(paper_protocol, m)?)?;
     m.add_function(wrap_pyfunction!(named_protocol, m)?)?;
     m.add_function(wrap_pyfunction!(action_bounds, m)?)?;

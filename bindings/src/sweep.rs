@@ -18,7 +18,7 @@ fn to_json<T: serde::Serialize>(value: &T) -> Result<String, Error> {
 }
 
 /// The config from `None` (the embedded default), TOML or JSON text, or a dict (as JSON).
-fn config(config: Option<&Bound<'_, PyAny>>) -> PyResult<SweepConfig> {
+pub(crate) fn config(config: Option<&Bound<'_, PyAny>>) -> PyResult<SweepConfig> {
     let Some(config) = config else {
         return Ok(SweepConfig::default_config());
     };

@@ -7,7 +7,10 @@ use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 
 /// The config from TOML or JSON text, a dict (as JSON), or `None` with `task` (that task's embedded default).
-fn config(config: Option<&Bound<'_, PyAny>>, task: Option<&str>) -> PyResult<TuneConfig> {
+pub(crate) fn config(
+    config: Option<&Bound<'_, PyAny>>,
+    task: Option<&str>,
+) -> PyResult<TuneConfig> {
     let parsed = match (config, task) {
         (Some(_), Some(_)) => {
             return Err(Error::invalid("tune: give config or task, not both").into());

@@ -22,6 +22,7 @@ __all__ = [
     "Mlp",
     "PolicyFile",
     "SolverError",
+    "SweepStore",
     "VecEnv",
     "action_bounds",
     "env_doc",
@@ -29,7 +30,14 @@ __all__ = [
     "paper_protocol",
     "rollouts",
     "sweep",
+    "sweep_chunks",
+    "sweep_compute_chunk",
+    "sweep_wire_config",
     "tune",
+    "tune_evaluate",
+    "tune_searches",
+    "tune_with",
+    "tune_wire_config",
     "__version__",
 ]
 
@@ -214,3 +222,54 @@ def tune(
 
 def env_doc(task: str) -> str:
     """The docs of ``task``'s environment (Markdown), as Rust's ``Task::env_doc``."""
+
+# The seams ``coachgym.distributed`` schedules on Ray (Rust ``coach::sweep::chunk``, ``coach::tune::remote``).
+
+def sweep_wire_config(
+    config: str | dict[str, Any] | None = None, path: str | PathLike[str] | None = None
+) -> str:
+    """The sweep config as sent to workers (JSON), from ``path`` or ``config`` (None: the default)."""
+
+def sweep_chunks(config: str) -> list[tuple[int, int, str, int, int]]:
+    """Every chunk: ``(schedule, chunk, schedule name, first learner, end learner)``."""
+
+def sweep_compute_chunk(config: str, schedule: int, chunk: int, threads: int = 1) -> bytes:
+    """One chunk computed with the GIL released: its record for ``SweepStore.append``."""
+
+@final
+class SweepStore:
+    """An out dir filled with chunk records computed elsewhere (the results file of ``coachgym sweep``)."""
+
+    def __new__(
+        cls, out: str | PathLike[str], config: str, resume: bool = False, progress: bool = False
+    ) -> Self: ...
+    def done(self) -> list[tuple[int, int]]: ...
+    def missing(self) -> list[tuple[int, int]]: ...
+    def sessions(self) -> int: ...
+    def append(self, record: bytes) -> tuple[int, int, bool]: ...
+    def finish(self) -> dict[str, Any]: ...
+    def close(self) -> None: ...
+
+def tune_wire_config(
+    config: str | dict[str, Any] | None = None,
+    path: str | PathLike[str] | None = None,
+    task: str | None = None,
+    seed: int | None = None,
+) -> str:
+    """The tune config as sent to workers (JSON), from ``path``, ``config`` or ``task``'s default."""
+
+def tune_searches(config: str) -> list[str]:
+    """The names of the tune config's searches, in order."""
+
+def tune_evaluate(config: str, search: int, x: list[float], threads: int = 1) -> float:
+    """The objective of search ``search`` at ``x`` (one candidate), GIL released."""
+
+def tune_with(
+    config: str,
+    out: str | PathLike[str],
+    evaluate: Any,
+    threads: int = 0,
+    resume: bool = False,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """A whole ``coachgym tune`` whose candidates ``evaluate(search, xs) -> list[float]`` computes."""
