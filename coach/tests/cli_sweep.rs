@@ -72,8 +72,13 @@ fn sweep_json_ranks_schedules_and_writes_every_figure() {
         ];
         assert!(lo <= e && e <= hi && e > 0.0, "{x}");
     }
+    let data = std::fs::read_dir(d.join("results")).unwrap().count();
+    assert_eq!(
+        data,
+        5 * 2,
+        "one Parquet file per chunk: 5 schedules x 2 chunks of 2"
+    );
     for f in [
-        "results.jsonl",
         "summary.json",
         "curves.csv",
         "curves.json",
@@ -144,14 +149,23 @@ fn config_errors_name_the_key_in_one_line() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--learners"));
 }
 
-fn wait_for_lines(path: &Path, n: usize) {
+/// The whole chunk files in the dataset dir `dir` (renamed into place).
+fn chunk_files(dir: &Path) -> usize {
+    std::fs::read_dir(dir).map_or(0, |e| {
+        e.flatten()
+            .filter(|e| e.path().extension().is_some_and(|x| x == "parquet"))
+            .count()
+    })
+}
+
+fn wait_for_files(dir: &Path, n: usize) {
     for _ in 0..3000 {
-        if std::fs::read_to_string(path).is_ok_and(|t| t.lines().count() >= n) {
+        if chunk_files(dir) >= n {
             return;
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    panic!("{} never reached {n} lines", path.display());
+    panic!("{} never held {n} chunk files", dir.display());
 }
 
 #[test]
@@ -188,7 +202,7 @@ fn ctrl_c_saves_finished_chunks_and_resume_matches_an_uninterrupted_run() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    wait_for_lines(&d.join("results.jsonl"), 1 + 3);
+    wait_for_files(&d.join("results"), 3);
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
@@ -199,11 +213,8 @@ fn ctrl_c_saves_finished_chunks_and_resume_matches_an_uninterrupted_run() {
     assert_eq!(out.status.code(), Some(130), "{err}");
     assert!(err.contains("--resume"), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    let lines = std::fs::read_to_string(d.join("results.jsonl"))
-        .unwrap()
-        .lines()
-        .count();
-    assert!((1 + 3..=1 + 3 + 2).contains(&lines), "{lines} lines");
+    let files = chunk_files(&d.join("results"));
+    assert!((3..=3 + 2).contains(&files), "{files} chunk files");
 
     let mut resume = args(&d);
     resume.push("--resume".into());

@@ -26,7 +26,7 @@ fn a_sweep_that_cannot_install_its_ctrl_c_handler_refuses_to_start() {
         "{e}"
     );
     assert!(
-        !out.join("results.jsonl").exists(),
+        !out.join("results").exists() && !out.join("results.jsonl").exists(),
         "nothing ran before the refusal"
     );
 }

@@ -2,7 +2,8 @@
 //! of an uninterrupted one; the summary's statistics are the stats module's on the sweep's own records.
 
 use coachgym_coach::sweep::{
-    execute, summarise, ExecuteOptions, SweepConfig, SweepResults, RESULTS_FILE,
+    execute, summarise, ExecuteOptions, Format, SweepConfig, SweepResults, DATASET_DIR,
+    RESULTS_FILE,
 };
 use coachgym_coach::Error;
 use coachgym_stats::{friedman, signed_rank, WilcoxonOptions};
@@ -26,17 +27,40 @@ fn run(
     resume: bool,
     stop: &AtomicBool,
 ) -> coachgym_coach::Result<SweepResults> {
+    run_as(c, out, threads, resume, stop, Format::Jsonl)
+}
+
+fn run_as(
+    c: &SweepConfig,
+    out: &PathBuf,
+    threads: usize,
+    resume: bool,
+    stop: &AtomicBool,
+    format: Format,
+) -> coachgym_coach::Result<SweepResults> {
     let o = ExecuteOptions {
         out,
         threads,
         resume,
         stop,
+        format,
     };
     execute(c, &o, &mut |_, _| {})
 }
 
 fn summary_json(r: &SweepResults) -> String {
-    serde_json::to_string(&summarise(r)).unwrap()
+    serde_json::to_string(&summarise(r).unwrap()).unwrap()
+}
+
+/// The dataset's files and their bytes.
+fn dataset(d: &std::path::Path) -> Vec<(std::ffi::OsString, Vec<u8>)> {
+    let mut v: Vec<_> = std::fs::read_dir(d.join(DATASET_DIR))
+        .unwrap()
+        .flatten()
+        .map(|e| (e.file_name(), std::fs::read(e.path()).unwrap()))
+        .collect();
+    v.sort();
+    v
 }
 
 #[test]
@@ -46,11 +70,20 @@ fn one_and_two_threads_give_bit_equal_records_and_summaries() {
     let (d1, d2) = (dir("threads1"), dir("threads2"));
     let one = run(&c, &d1, 1, false, &stop).unwrap();
     let two = run(&c, &d2, 2, false, &stop).unwrap();
-    assert_eq!(one.records.len(), 5);
-    assert!(one.records.iter().all(|s| s.len() == 6));
+    let records = one.records().unwrap();
+    assert_eq!(records.len(), 5);
+    assert!(records.iter().all(|s| s.len() == 6));
     // Bit-equal: compare every float by its bits through the exact JSON, and the records structurally.
-    assert_eq!(one, two);
+    assert_eq!(records, two.records().unwrap());
     assert_eq!(summary_json(&one), summary_json(&two));
+    // The Parquet dataset: the same files, byte for byte, and the same records and summary as JSON lines.
+    let (p1, p2) = (dir("pq1"), dir("pq2"));
+    let pq1 = run_as(&c, &p1, 1, false, &stop, Format::Parquet).unwrap();
+    run_as(&c, &p2, 2, false, &stop, Format::Parquet).unwrap();
+    assert_eq!(dataset(&p1), dataset(&p2));
+    assert_eq!(dataset(&p1).len(), 5 * 3);
+    assert_eq!(pq1.records().unwrap(), records);
+    assert_eq!(summary_json(&pq1), summary_json(&one));
     // Lines finish in different orders, but hold the same chunks.
     let lines = |d: &PathBuf| {
         let mut l: Vec<String> = std::fs::read_to_string(d.join(RESULTS_FILE))
@@ -79,6 +112,7 @@ fn resume_after_an_interruption_gives_the_uninterrupted_numbers() {
         threads: 2,
         resume: false,
         stop: &stop,
+        format: Format::Jsonl,
     };
     let err = execute(&c, &o, &mut |done, _| {
         if done > 0 {
@@ -106,7 +140,7 @@ fn resume_after_an_interruption_gives_the_uninterrupted_numbers() {
     std::fs::write(&path, &text[..torn]).unwrap();
 
     let resumed = run(&c, &d, 2, true, &never).unwrap();
-    assert_eq!(resumed, full);
+    assert_eq!(resumed.records().unwrap(), full.records().unwrap());
     assert_eq!(summary_json(&resumed), summary_json(&full));
     // The file is complete again: header + every chunk once.
     let n = std::fs::read_to_string(&path).unwrap().lines().count();
@@ -133,9 +167,10 @@ fn summary_statistics_are_the_stats_modules_on_the_records() {
     let c = config();
     let never = AtomicBool::new(false);
     let r = run(&c, &dir("stats"), 2, false, &never).unwrap();
-    let s = summarise(&r);
+    let s = summarise(&r).unwrap();
+    let records = r.records().unwrap();
     // Plateau retention per learner of ball-return schedules: test trials 16..24 after the rebound (4 of 8).
-    let plateau = |k: usize, l: usize| r.records[k][l].mean_error(16 + 4..24);
+    let plateau = |k: usize, l: usize| records[k][l].mean_error(16 + 4..24);
     let br = s
         .tests
         .iter()
@@ -173,7 +208,7 @@ fn summary_statistics_are_the_stats_modules_on_the_records() {
         assert!(e.windows(2).all(|p| p[0] <= p[1]), "{t}: {e:?}");
     }
     // Misses are discarded and counted.
-    let misses: usize = r.records[0]
+    let misses: usize = records[0]
         .iter()
         .map(|l| l.error_m.iter().filter(|e| e.is_none()).count())
         .sum();

@@ -51,7 +51,7 @@ pub struct SweepArgs {
     /// (every baseline on both tasks).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
-    /// Learners per schedule, overriding the config's, 2 to 1000000 (and at most 25 million learner-trials
+    /// Learners per schedule, overriding the config's, 2 to 1000000 (and at most 1 billion learner-trials
     /// over the whole sweep).
     #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<2, MAX_LEARNERS>)]
     pub learners: Option<u64>,
@@ -69,14 +69,19 @@ pub struct SweepArgs {
     /// Print one JSON object on stdout instead of the table (no progress bar).
     #[arg(long)]
     pub json: bool,
-    /// Continue an interrupted sweep from DIR/results.jsonl (same arguments); the final numbers are those
-    /// of an uninterrupted run. Without it (or --force) an existing results file is refused.
+    /// Continue an interrupted sweep from its results in DIR (same arguments, same --format); the final
+    /// numbers are those of an uninterrupted run. Without it (or --force) existing results are refused.
     #[arg(long)]
     pub resume: bool,
     /// Start over in a DIR that holds an earlier sweep: its results, tables and plots are moved into
     /// DIR/previous-N/ first (nothing is deleted).
     #[arg(long, conflicts_with = "resume")]
     pub force: bool,
+    /// How results are saved: `parquet` (default), a dataset DIR/results/ with one Parquet file per chunk
+    /// (one row per learner and trial; polars, pandas, DuckDB read it), or `jsonl`, one JSON-lines file
+    /// DIR/results.jsonl for small runs to read by eye.
+    #[arg(long, value_enum, default_value_t = crate::sweep::Format::Parquet)]
+    pub format: crate::sweep::Format,
     /// Print the table with every column (intervals of the first 3 trials and of the paired differences,
     /// improvement, learners with a plateau hit, rank-biserial r, raw p) and names in full; by default it fits
     /// 100 columns.
@@ -84,7 +89,7 @@ pub struct SweepArgs {
     pub wide: bool,
     /// Print the embedded default config (coach/sweep-default.toml) on stdout and exit, to edit and run with
     /// --config: `coachgym sweep --print-config > my.toml`.
-    #[arg(long, conflicts_with_all = ["config", "learners", "seed", "threads", "out", "json", "resume", "force", "wide"])]
+    #[arg(long, conflicts_with_all = ["config", "learners", "seed", "threads", "out", "json", "resume", "force", "wide", "format"])]
     pub print_config: bool,
 }
 
@@ -129,6 +134,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         threads: a.threads,
         resume: a.resume,
         stop: &STOP,
+        format: a.format,
     };
     let mut saved: u64 = 0;
     let mut first = true;
@@ -145,7 +151,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     });
     bar.finish_and_clear();
     let results = results?;
-    let summary = summarise(&results);
+    let summary = summarise(&results)?;
     let files = export::write_all(&summary, &a.out)?;
     let previous = moved.as_ref().map(|p| p.display().to_string());
     if a.json {

@@ -12,11 +12,12 @@ use coachgym_env::Compact;
 /// every pair of a task's schedules.
 pub const MAX_SCHEDULES: usize = 256;
 
-/// Most learner-trials in one sweep, `learners x trials` summed over the schedules: 25 million. A sweep
-/// keeps every learner's per-trial record for the statistics (40 bytes a trial: about 1 GB at this bound)
-/// and writes about twice that to the results file. The default config (15 schedules, 100 learners) is
-/// 220 500; a 10 000-learner default sweep still fits.
-pub const MAX_LEARNER_TRIALS: u64 = 25_000_000;
+/// Most learner-trials in one sweep, `learners x trials` summed over the schedules: 1 billion. The
+/// statistics stream the results from disk and keep 48 bytes per learner and schedule, so memory does not
+/// bound a sweep; disk and time do: this bound is about 3 million ball-return sessions, some 30 GB of Parquet
+/// (as JSON lines, three times that) and days of CPU. The default config (15 schedules, 100 learners) is
+/// 220 500.
+pub const MAX_LEARNER_TRIALS: u64 = 1_000_000_000;
 
 /// Most learner-trials on one line of the results file (`chunk x` a protocol's trials): 1 million, about
 /// 100 MB of JSON, which the writer builds and `--resume` reads back whole.
@@ -118,7 +119,7 @@ impl SweepConfig {
         if learner_trials > MAX_LEARNER_TRIALS {
             return Err(format!(
                 "learners: learners = {} over the schedules' trials makes {} learner-trials, more than the {} a \
-                 sweep may run (their records are held in memory for the statistics); lower learners \
+                 sweep may run (disk and time: see the README); lower learners \
                  (--learners) or shorten the protocols",
                 self.learners,
                 Compact(learner_trials as f64),
@@ -232,13 +233,19 @@ policy = { kind = "constant", alpha = 0.5, c = 1.0 }
     }
 
     #[test]
-    fn a_sweep_too_large_to_hold_is_refused_naming_learners() {
-        let e = err(&ONE.replace("learners = 4", "learners = 1000000"));
+    fn a_sweep_too_large_to_run_is_refused_naming_learners() {
+        let more: String = ["b", "c", "d"]
+            .iter()
+            .map(|n| schedule(n, "ball-return", "{ kind = \"no-assist\" }"))
+            .collect();
+        let e = err(&(ONE.replace("learners = 4", "learners = 1000000") + &more));
         assert!(
             e.starts_with("config: learners: learners = 1000000 "),
             "{e}"
         );
-        assert!(e.contains("312000000 learner-trials"), "{e}");
+        assert!(e.contains("1.248e9 learner-trials"), "{e}");
+        // One schedule of a million learners streams: it is not refused.
+        SweepConfig::from_toml(&ONE.replace("learners = 4", "learners = 1000000")).unwrap();
         let e = err(&ONE.replace("learners = 4", "learners = 100000\nchunk = 100000"));
         assert!(e.starts_with("config: chunk: "), "{e}");
     }

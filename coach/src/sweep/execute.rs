@@ -1,65 +1,53 @@
 //! Running a sweep: every (schedule, chunk of learners) pair on rayon, each chunk saved the moment it finishes.
 
+use super::chunk::{load_records, run_chunk_in, ChunkId, Format};
 use super::config::SweepConfig;
+use super::dataset::{done_chunks, DatasetWriter};
 use super::outdir::OutDir;
 use super::record::LearnerRecord;
 use super::store::{Chunk, ResultsSink, ResultsWriter};
-use crate::rollout::{pool, rollouts};
+use crate::rollout::pool;
 use crate::{Error, Result};
-use coachgym_env::session::AnyEnv;
 use rayon::prelude::*;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 
-/// Every learner's record, per schedule (config order), in learner order.
+/// A finished sweep: where its results are. The records stay on disk; [`super::summarise`] streams them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepResults {
     /// The config that produced them.
     pub config: SweepConfig,
-    /// `records[s][i]`: learner `i` of schedule `s`.
-    pub records: Vec<Vec<LearnerRecord>>,
+    /// The out dir.
+    pub out: PathBuf,
+    /// The format of the results in it.
+    pub format: Format,
+}
+
+impl SweepResults {
+    /// Every learner's record, per schedule (config order), in learner order: the whole sweep read into
+    /// memory, for small sweeps only (tune's, Python's arrays). `records()[s][i]` is learner `i` of schedule
+    /// `s`.
+    pub fn records(&self) -> Result<Vec<Vec<LearnerRecord>>> {
+        load_records(&self.out, &self.config, self.format)
+    }
 }
 
 /// How to run a sweep.
 #[derive(Debug)]
 pub struct ExecuteOptions<'a> {
-    /// Out dir; the results file is `RESULTS_FILE` inside it (created with the dir). [`execute`] locks it
-    /// for the run.
+    /// Out dir; the results (`format`'s path inside it) are created with the dir. [`execute`] locks it for
+    /// the run.
     pub out: &'a Path,
     /// rayon threads (0: one per core). The numbers do not depend on it.
     pub threads: usize,
-    /// Continue from the results file. Without it an existing results file is an error (naming `--resume`
-    /// and `--force`), never overwritten.
+    /// Continue from the results there. Without it existing results are an error (naming `--resume` and
+    /// `--force`), never overwritten.
     pub resume: bool,
     /// Set (by a Ctrl-C handler) to stop starting chunks; running chunks finish and are saved.
     pub stop: &'a AtomicBool,
-}
-
-/// Runs one chunk of one schedule.
-fn run_chunk(
-    pool: &rayon::ThreadPool,
-    config: &SweepConfig,
-    schedule: usize,
-    chunk: u64,
-) -> Result<Chunk> {
-    let s = &config.schedules[schedule];
-    let options = s.env_options();
-    let learners = config.chunk_learners(chunk);
-    // Called from inside `pool`, so the learners of the chunk share its threads with the other chunks.
-    let sessions = rollouts(
-        pool,
-        || AnyEnv::new(&options),
-        &s.policy,
-        config.seed,
-        learners,
-    )?;
-    Ok(Chunk {
-        schedule,
-        name: s.name.clone(),
-        chunk,
-        records: sessions.iter().map(LearnerRecord::from).collect(),
-    })
+    /// How results are saved (default: the Parquet dataset).
+    pub format: Format,
 }
 
 /// Runs (or, with `resume`, finishes) `config`, calling `progress(sessions_done, sessions_total)` after every
@@ -85,7 +73,23 @@ pub fn execute_in(
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<SweepResults> {
     config.validate()?;
-    let path = dir.results();
+    let format = options.format;
+    let path = format.path(dir.path());
+    let other = match format {
+        Format::Parquet => Format::Jsonl,
+        Format::Jsonl => Format::Parquet,
+    };
+    if other.path(dir.path()).exists() {
+        return Err(Error::Argument(format!(
+            "--out {}: {} holds an earlier sweep saved as {}; use --format {}, or start over with --force \
+             (which moves the earlier run into {}/previous-N/, deleting nothing)",
+            dir.path().display(),
+            other.path(dir.path()).display(),
+            other.name(),
+            other.name(),
+            dir.path().display()
+        )));
+    }
     if !options.resume && path.exists() {
         return Err(Error::Argument(format!(
             "--out {}: {} holds an earlier sweep; continue it with --resume, or start over with --force \
@@ -95,18 +99,47 @@ pub fn execute_in(
             dir.path().display()
         )));
     }
-    let (mut writer, mut chunks) = if options.resume {
-        ResultsWriter::resume(&path, config)?
-    } else {
-        (ResultsWriter::create(&path, config)?, Vec::new())
+    let (writer, mut chunks): (Box<dyn ResultsSink>, Vec<ChunkId>) = match (format, options.resume)
+    {
+        (Format::Jsonl, true) => {
+            let (w, c) = ResultsWriter::resume(&path, config)?;
+            (
+                Box::new(w),
+                c.iter().map(|c| (c.schedule, c.chunk)).collect(),
+            )
+        }
+        (Format::Jsonl, false) => (Box::new(ResultsWriter::create(&path, config)?), Vec::new()),
+        (Format::Parquet, resume) => {
+            let done = if resume && path.exists() {
+                done_chunks(&path, config, true)?
+            } else if resume {
+                return Err(Error::Argument(format!(
+                    "--resume: {}: there are no results to continue; run without --resume",
+                    path.display()
+                )));
+            } else {
+                std::fs::create_dir_all(&path).map_err(|source| Error::Io {
+                    path: path.display().to_string(),
+                    source,
+                })?;
+                Vec::new()
+            };
+            let w = DatasetWriter {
+                dir: path.clone(),
+                config: config.clone(),
+            };
+            (Box::new(w), done)
+        }
     };
-    let writer: &mut dyn ResultsSink = &mut writer;
+    let mut writer = writer;
+    chunks.sort_unstable();
     let units: Vec<(usize, u64)> = (0..config.schedules.len())
         .flat_map(|s| (0..config.chunks()).map(move |k| (s, k)))
-        .filter(|&(s, k)| !chunks.iter().any(|c| c.schedule == s && c.chunk == k))
+        .filter(|id| chunks.binary_search(id).is_err())
         .collect();
     let total = config.learners * config.schedules.len() as u64;
-    let mut done: u64 = chunks.iter().map(|c| c.records.len() as u64).sum();
+    let size = |&(_, k): &ChunkId| config.chunk_learners(k).count() as u64;
+    let mut done: u64 = chunks.iter().map(size).sum();
     progress(done, total);
 
     let pool = pool(options.threads)?;
@@ -121,17 +154,19 @@ pub fn execute_in(
             pool.install(|| {
                 units.par_iter().for_each_with(tx, |tx, &(s, k)| {
                     if !halted() {
-                        let _ = tx.send(run_chunk(&pool, config, s, k));
+                        let _ = tx.send(run_chunk_in(&pool, config, s, k));
                     }
                 })
             })
         });
         for result in rx {
-            let saved = result.and_then(|c| writer.append(&c).map(|()| c));
+            // Only the chunk's id outlives the saving: the records are on disk.
+            let saved =
+                result.and_then(|c: Chunk| writer.append(&c).map(|()| (c.schedule, c.chunk)));
             match saved {
-                Ok(c) => {
-                    done += c.records.len() as u64;
-                    chunks.push(c);
+                Ok(id) => {
+                    done += size(&id);
+                    chunks.push(id);
                     progress(done, total);
                 }
                 Err(e) => {
@@ -152,13 +187,9 @@ pub fn execute_in(
             path.display()
         )));
     }
-    chunks.sort_by_key(|c| (c.schedule, c.chunk));
-    let mut records = vec![Vec::with_capacity(config.learners as usize); config.schedules.len()];
-    for c in chunks {
-        records[c.schedule].extend(c.records);
-    }
     Ok(SweepResults {
         config: config.clone(),
-        records,
+        out: dir.path().to_owned(),
+        format,
     })
 }

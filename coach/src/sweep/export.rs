@@ -348,9 +348,10 @@ protocol = { segments = [{ kind = "unassisted", trials = 6 }, { kind = "coached"
             threads: 1,
             resume: false,
             stop: &stop,
+            format: Default::default(),
         };
         let results = execute(&config, &options, &mut |_, _| {}).unwrap();
-        let files = write_all(&summarise(&results), &dir).unwrap();
+        let files = write_all(&summarise(&results).unwrap(), &dir).unwrap();
         for file in ["curves.csv", "segments.csv", "retention.csv", "paired.csv"] {
             assert!(files.iter().any(|f| f == file), "{file} not written");
             let (header, rows) = read(&dir.join(file));

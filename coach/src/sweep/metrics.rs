@@ -2,10 +2,11 @@
 //! unassisted segment (the PV paper's Table 1), retention after washout, miss rate. Misses are discarded, as the
 //! papers did, and counted.
 
-use super::config::{test_len, ScheduleConfig};
+use super::config::ScheduleConfig;
 use super::record::LearnerRecord;
+use super::reduce::ScheduleReducer;
 use coachgym_env::session::{Task, TrialKind};
-use coachgym_stats::{fit_learning_curve_at, mean_ci, FitSummary};
+use coachgym_stats::{mean_ci, FitSummary};
 use serde::Serialize;
 
 /// Trials at the start of the test whose mean is the immediate retention: the first 3 test trials.
@@ -114,28 +115,6 @@ pub struct Outcomes {
     pub skill_1: Interval,
 }
 
-impl Outcomes {
-    /// The measures of `records` over `trials`, with per-learner RMSE means returned beside them.
-    fn of(
-        records: &[LearnerRecord],
-        trials: std::ops::Range<usize>,
-        level: f64,
-    ) -> (Self, Vec<Option<f64>>) {
-        let over = |f: &dyn Fn(&LearnerRecord) -> Option<f64>| {
-            let v: Vec<Option<f64>> = records.iter().map(f).collect();
-            (Interval::of(&finite(&v), level), v)
-        };
-        let (rmse, per) = over(&|r| r.mean_velocity_rmse(trials.clone()));
-        let outcomes = Self {
-            velocity_rmse_m_per_s: rmse,
-            timing_error_s: over(&|r| r.mean_timing_error(trials.clone())).0,
-            skill_0: over(&|r| r.mean_skill(0, trials.clone())).0,
-            skill_1: over(&|r| r.mean_skill(1, trials.clone())).0,
-        };
-        (outcomes, per)
-    }
-}
-
 /// Retention after washout, from the protocol's last (test) segment.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Retention {
@@ -179,7 +158,8 @@ pub struct ScheduleMetrics {
 /// Per-learner values the group tests read (index = learner; `None` where a learner had no hit).
 #[derive(Debug, Clone, PartialEq)]
 pub struct LearnerValues {
-    /// `segment_means[g][i]`: learner `i`'s mean error over segment `g`.
+    /// `segment_means[0][i]`: learner `i`'s mean error over the first segment (the one segment kept: the
+    /// baseline skill the tune report splits learners by).
     pub segment_means: Vec<Vec<Option<f64>>>,
     /// Learner's plateau retention error.
     pub plateau: Vec<Option<f64>>,
@@ -195,137 +175,17 @@ pub fn policy_kind(s: &ScheduleConfig) -> String {
         .unwrap_or_default()
 }
 
-fn finite(v: &[Option<f64>]) -> Vec<f64> {
-    v.iter().flatten().copied().collect()
-}
-
-/// Computes a schedule's metrics and per-learner values from its records (learner order).
+/// Computes a schedule's metrics and per-learner values from its records (learner order): the two passes of
+/// [`ScheduleReducer`] over the slice.
 pub fn schedule_metrics(
     s: &ScheduleConfig,
     records: &[LearnerRecord],
     level: f64,
 ) -> (ScheduleMetrics, LearnerValues) {
-    let protocol = s.protocol();
-    let n_trials = protocol.len();
-    let n = records.len().max(1) as f64;
-    let curve: Vec<CurvePoint> = (0..n_trials)
-        .map(|t| {
-            let hits: Vec<f64> = records.iter().filter_map(|r| r.error_m[t]).collect();
-            CurvePoint {
-                trial: t,
-                kind: protocol.kind(t).expect("trial inside the protocol"),
-                error_m: Interval::of(&hits, level),
-                miss_rate: 1.0 - hits.len() as f64 / n,
-                alpha: records.iter().map(|r| r.alpha[t]).sum::<f64>() / n,
-                c: records.iter().map(|r| r.c[t]).sum::<f64>() / n,
-            }
-        })
-        .collect();
-    let mut start = 0;
-    let mut segment_means = Vec::new();
-    let mut segments = Vec::new();
-    for (index, seg) in protocol.segments.iter().enumerate() {
-        let range = start..start + seg.trials;
-        let means: Vec<Option<f64>> = records
-            .iter()
-            .map(|r| r.mean_error(range.clone()))
-            .collect();
-        let misses = curve[range.clone()]
-            .iter()
-            .map(|p| p.miss_rate)
-            .sum::<f64>()
-            / seg.trials as f64;
-        let improvement_m = (index > 0).then(|| {
-            let d: Vec<f64> = segment_means
-                .first()
-                .map(|base: &Vec<Option<f64>>| {
-                    base.iter()
-                        .zip(&means)
-                        .filter_map(|(b, m)| Some((*b)? - (*m)?))
-                        .collect()
-                })
-                .unwrap_or_default();
-            Interval::of(&d, level)
-        });
-        let (t, e): (Vec<f64>, Vec<f64>) = curve[range.clone()]
-            .iter()
-            .enumerate()
-            .filter_map(|(k, p)| Some(((k + 1) as f64, p.error_m.mean?)))
-            .unzip();
-        let (fit, fit_note) = match fit_learning_curve_at(&t, &e) {
-            Ok(f) => (Some(Fit::from(f)), None),
-            Err(err) => (None, Some(err.to_string())),
-        };
-        let (outcomes, _) = Outcomes::of(records, range.clone(), level);
-        segments.push(SegmentMetrics {
-            index,
-            kind: seg.kind,
-            first_trial: start,
-            trials: seg.trials,
-            error_m: Interval::of(&finite(&means), level),
-            miss_rate: misses,
-            improvement_m,
-            fit,
-            fit_note,
-            outcomes,
-        });
-        segment_means.push(means);
-        start += seg.trials;
-    }
-    let n_test = test_len(&protocol);
-    let test_start = n_trials - n_test;
-    let rebound = s.rebound_trials();
-    let immediate: Vec<Option<f64>> = records
-        .iter()
-        .map(|r| r.mean_error(test_start..test_start + IMMEDIATE_TRIALS.min(n_test)))
-        .collect();
-    let plateau: Vec<Option<f64>> = records
-        .iter()
-        .map(|r| r.mean_error(test_start + rebound..n_trials))
-        .collect();
-    let plateau_m = Interval::of(&finite(&plateau), level);
-    let (plateau_outcomes, plateau_velocity_rmse) =
-        Outcomes::of(records, test_start + rebound..n_trials, level);
-    let recovery_trial = plateau_m.mean.and_then(|p| {
-        let test = &curve[test_start..];
-        (0..n_test.saturating_sub(RECOVERY_WINDOW - 1)).find(|&k| {
-            let w: Vec<f64> = test[k..k + RECOVERY_WINDOW]
-                .iter()
-                .filter_map(|q| q.error_m.mean)
-                .collect();
-            !w.is_empty() && w.iter().sum::<f64>() / w.len() as f64 <= 1.1 * p
-        })
-    });
-    let total_misses: usize = records
-        .iter()
-        .map(|r| r.error_m.iter().filter(|e| e.is_none()).count())
-        .sum();
-    let rewards: Vec<f64> = records.iter().map(|r| r.total_reward).collect();
-    let metrics = ScheduleMetrics {
-        name: s.name.clone(),
-        task: s.task,
-        policy: policy_kind(s),
-        learners: records.len(),
-        miss_rate: total_misses as f64 / (n * n_trials as f64),
-        total_reward: Interval::of(&rewards, level),
-        segments,
-        retention: Retention {
-            immediate_m: Interval::of(&finite(&immediate), level),
-            plateau_m,
-            rebound_trials: rebound,
-            recovery_trial,
-            plateau_outcomes,
-        },
-        curve,
-    };
-    (
-        metrics,
-        LearnerValues {
-            segment_means,
-            plateau,
-            plateau_velocity_rmse,
-        },
-    )
+    let mut r = ScheduleReducer::new(s);
+    records.iter().for_each(|x| r.first(x));
+    records.iter().for_each(|x| r.second(x));
+    r.finish(level)
 }
 
 #[cfg(test)]

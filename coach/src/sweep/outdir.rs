@@ -1,5 +1,6 @@
 //! A sweep's out dir, locked with an OS file lock for the whole run; `--force` moves an earlier run aside.
 
+use super::dataset::DATASET_DIR;
 use super::store::RESULTS_FILE;
 use crate::{Error, Result};
 use std::fs::{File, OpenOptions};
@@ -54,13 +55,13 @@ impl OutDir {
         &self.path
     }
 
-    /// The results file inside it.
+    /// The JSON-lines results file inside it (`--format jsonl`).
     pub fn results(&self) -> PathBuf {
         self.path.join(RESULTS_FILE)
     }
 
-    /// Moves an earlier run (the results file, tables and plots: the dir's own `.jsonl`, `.json`, `.csv`,
-    /// `.svg` and `.png` files) into `previous-N/` inside the dir, `N` the first unused number from 1.
+    /// Moves an earlier run (the results dataset `results/`, and the results file, tables and plots: the
+    /// dir's own `.jsonl`, `.json`, `.csv`, `.svg` and `.png` files) into `previous-N/` inside the dir, `N` the first unused number from 1.
     /// Nothing is deleted. Returns where they went, `None` when there was nothing to move.
     pub fn move_aside(&self) -> Result<Option<PathBuf>> {
         let io = |p: &Path| {
@@ -75,7 +76,9 @@ impl OutDir {
                 .extension()
                 .and_then(|e| e.to_str())
                 .is_some_and(|e| RUN_FILES.contains(&e));
-            if ours && entry.file_type().map_err(io(&p))?.is_file() {
+            let kind = entry.file_type().map_err(io(&p))?;
+            let dataset = kind.is_dir() && entry.file_name() == DATASET_DIR;
+            if (ours && kind.is_file()) || dataset {
                 files.push(p);
             }
         }
@@ -126,6 +129,8 @@ mod tests {
         let d = dir("aside");
         let out = OutDir::lock(&d).unwrap();
         assert_eq!(out.move_aside().unwrap(), None);
+        std::fs::create_dir_all(d.join(DATASET_DIR)).unwrap();
+        std::fs::write(d.join(DATASET_DIR).join("s0000-c0000000.parquet"), "x").unwrap();
         for f in [
             RESULTS_FILE,
             "summary.json",
@@ -142,6 +147,11 @@ mod tests {
             RESULTS_FILE
         );
         assert!(!d.join(RESULTS_FILE).exists() && !d.join("a.svg").exists());
+        assert!(first
+            .join(DATASET_DIR)
+            .join("s0000-c0000000.parquet")
+            .exists());
+        assert!(!d.join(DATASET_DIR).exists());
         assert!(
             d.join("notes.txt").exists(),
             "files a sweep does not write stay"

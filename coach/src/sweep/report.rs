@@ -1,8 +1,9 @@
 //! The sweep's summary: the metrics of every schedule, the paired group tests and the ranking by retention.
 
+use super::config::SweepConfig;
 use super::execute::SweepResults;
-use super::groups::{task_tests, TaskTests};
-use super::metrics::{schedule_metrics, ScheduleMetrics};
+use super::groups::TaskTests;
+use super::metrics::ScheduleMetrics;
 use coachgym_env::session::Task;
 use serde::Serialize;
 
@@ -53,16 +54,18 @@ fn ci(i: &super::metrics::Interval) -> Option<[f64; 2]> {
     Some([i.lower?, i.upper?])
 }
 
-/// Computes the summary of finished results.
-pub fn summarise(results: &SweepResults) -> Summary {
-    let c = &results.config;
-    let (metrics, values): (Vec<_>, Vec<_>) = c
-        .schedules
-        .iter()
-        .zip(&results.records)
-        .map(|(s, r)| schedule_metrics(s, r, c.level))
-        .unzip();
-    let tests = task_tests(c, &values);
+/// Computes the summary of finished results, reading them back from their out dir one chunk at a time
+/// ([`super::chunk::summary`]).
+pub fn summarise(results: &SweepResults) -> crate::Result<Summary> {
+    super::chunk::summary_in(&results.out, &results.config, results.format)
+}
+
+/// The summary from every schedule's metrics (config order) and the group tests: the ranking per task.
+pub(crate) fn rank(
+    c: &SweepConfig,
+    metrics: Vec<ScheduleMetrics>,
+    tests: Vec<TaskTests>,
+) -> Summary {
     let mut schedules = Vec::new();
     for t in &tests {
         let mut rows: Vec<Ranked> = metrics
@@ -125,10 +128,12 @@ pub(crate) mod testing {
             threads: 2,
             resume: false,
             stop: &stop,
+            format: Default::default(),
         };
         let r = execute(&c, &options, &mut |_, _| {}).unwrap();
+        let s = summarise(&r).unwrap();
         let _ = std::fs::remove_dir_all(&dir);
-        summarise(&r)
+        s
     }
 
     /// 13 ball-return schedules with long names on a short protocol (6 + 6 + 6 trials), the first no assist.

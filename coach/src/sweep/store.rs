@@ -236,7 +236,7 @@ impl ResultsSink for ResultsWriter {
 }
 
 /// Checks that a chunk read back belongs to `config`.
-fn check_chunk(c: &Chunk, config: &SweepConfig) -> std::result::Result<(), String> {
+pub(crate) fn check_chunk(c: &Chunk, config: &SweepConfig) -> std::result::Result<(), String> {
     let s = config
         .schedules
         .get(c.schedule)
@@ -270,4 +270,82 @@ fn check_chunk(c: &Chunk, config: &SweepConfig) -> std::result::Result<(), Strin
         ));
     }
     Ok(())
+}
+
+/// A finished results file read back one chunk at a time: an index of where each chunk's line starts, then
+/// one line read and parsed per chunk.
+#[derive(Debug)]
+pub struct JsonlChunks {
+    reader: BufReader<File>,
+    path: PathBuf,
+    /// `(schedule, chunk)` and the offset of its line, sorted.
+    index: Vec<((usize, u64), u64)>,
+}
+
+/// The key fields of a chunk line (the records are skipped, not kept).
+#[derive(Deserialize)]
+struct Key {
+    schedule: usize,
+    chunk: u64,
+}
+
+impl JsonlChunks {
+    /// Indexes the results file at `path` (its header must be `config`'s).
+    pub fn open(path: &Path, config: &SweepConfig) -> Result<Self> {
+        let bad = |m: String| Error::Argument(format!("{}: {m}", path.display()));
+        let file = File::open(path).map_err(io(path))?;
+        let mut reader = BufReader::new(file);
+        let mut index = Vec::new();
+        let mut offset = 0u64;
+        let mut buf = Vec::new();
+        let mut first = true;
+        loop {
+            buf.clear();
+            let n = reader.read_until(b'\n', &mut buf).map_err(io(path))?;
+            if n == 0 || buf.last() != Some(&b'\n') {
+                break;
+            }
+            if first {
+                let h: Header = serde_json::from_slice(&buf)
+                    .map_err(|e| bad(format!("line 1 is not a results header ({e})")))?;
+                if serde_json::to_value(&h.config)? != serde_json::to_value(config)? {
+                    return Err(bad("it was written by a different config".into()));
+                }
+                first = false;
+            } else {
+                let k: Key = serde_json::from_slice(&buf)
+                    .map_err(|e| bad(format!("a chunk line does not parse ({e})")))?;
+                index.push(((k.schedule, k.chunk), offset));
+            }
+            offset += n as u64;
+        }
+        index.sort_unstable();
+        Ok(Self {
+            reader,
+            path: path.to_owned(),
+            index,
+        })
+    }
+
+    /// Reads chunk `id` (checked against `config`).
+    pub fn read(&mut self, config: &SweepConfig, id: (usize, u64)) -> Result<Chunk> {
+        let bad = |m: String| Error::Argument(format!("{}: {m}", self.path.display()));
+        let at = self
+            .index
+            .binary_search_by_key(&id, |e| e.0)
+            .map_err(|_| bad(format!("chunk {} of schedule {} is missing", id.1, id.0)))?;
+        let offset = self.index[at].1;
+        use std::io::Seek;
+        self.reader
+            .seek(std::io::SeekFrom::Start(offset))
+            .map_err(io(&self.path))?;
+        let mut line = Vec::new();
+        self.reader
+            .read_until(b'\n', &mut line)
+            .map_err(io(&self.path))?;
+        let c: Chunk = serde_json::from_slice(&line)
+            .map_err(|e| bad(format!("chunk {} of schedule {}: {e}", id.1, id.0)))?;
+        check_chunk(&c, config).map_err(bad)?;
+        Ok(c)
+    }
 }

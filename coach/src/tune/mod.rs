@@ -84,6 +84,8 @@ fn sweep(
         threads: o.threads,
         resume,
         stop: o.stop,
+        // Tune's sweeps are small (its learner counts): JSON lines, whole in memory for the scores.
+        format: crate::sweep::Format::Jsonl,
     };
     let r = execute(&config, &options, &mut |done, _| b.set_position(done));
     b.finish_and_clear();
@@ -164,7 +166,7 @@ pub fn run(c: &TuneConfig, o: &TuneOptions<'_>) -> Result<TuneReport> {
     )?;
     let train_baselines: Vec<TrainLine> = baselines
         .iter()
-        .zip(&train.records)
+        .zip(&train.records()?)
         .map(|(b, r)| TrainLine {
             name: b.name.clone(),
             score: measure.score(r),
@@ -291,7 +293,8 @@ pub fn run(c: &TuneConfig, o: &TuneOptions<'_>) -> Result<TuneReport> {
         o,
         "held-out",
     )?;
-    let summary = crate::sweep::summarise(&test);
+    let summary = crate::sweep::summarise(&test)?;
+    let test_records = test.records()?;
     let mut files: Vec<String> = crate::sweep::export::write_all(&summary, &test_dir)?
         .into_iter()
         .map(|f| format!("test/{f}"))
@@ -300,7 +303,7 @@ pub fn run(c: &TuneConfig, o: &TuneOptions<'_>) -> Result<TuneReport> {
         .config
         .schedules
         .iter()
-        .zip(&test.records)
+        .zip(&test_records)
         .map(|(s, r)| crate::sweep::schedule_metrics(s, r, c.level))
         .collect();
     let tuned_plateau = &values[0].1.plateau;
@@ -320,7 +323,7 @@ pub fn run(c: &TuneConfig, o: &TuneOptions<'_>) -> Result<TuneReport> {
     let test_lines: Vec<TestLine> = arms
         .iter()
         .zip(&values)
-        .zip(&test.records)
+        .zip(&test_records)
         .map(|(((n, role, _), (m, _)), r)| TestLine {
             name: n.clone(),
             role: role.clone(),

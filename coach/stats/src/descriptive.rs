@@ -55,10 +55,23 @@ pub(crate) fn t_half_width(level: f64, df: f64) -> f64 {
 /// Needs at least 2 finite values and `0 < level < 1`.
 pub fn mean_ci(x: &[f64], level: f64) -> Result<MeanCi> {
     samples("x", x, 2)?;
-    check_level("level", level)?;
     let n = x.len();
     let m = x.iter().sum::<f64>() / n as f64;
-    let sd = (x.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (n - 1) as f64).sqrt();
+    let ss = x.iter().map(|v| (v - m) * (v - m)).sum::<f64>();
+    mean_ci_from_moments(n, m, ss, level)
+}
+
+/// [`mean_ci`] from moments gathered elsewhere (a stream read twice): `n` values (at least 2), their `mean`
+/// (`sum / n`, the sum taken left to right) and `ss`, the sum of `(v - mean) * (v - mean)` taken left to
+/// right. From the same values in the same order it returns the same bits as [`mean_ci`]; the values'
+/// finiteness is the caller's to check.
+pub fn mean_ci_from_moments(n: usize, mean: f64, ss: f64, level: f64) -> Result<MeanCi> {
+    if n < 2 {
+        return Err(err("x", format!("has {n} values; need at least 2")));
+    }
+    check_level("level", level)?;
+    let m = mean;
+    let sd = (ss / (n - 1) as f64).sqrt();
     let se = sd / (n as f64).sqrt();
     let h = t_half_width(level, (n - 1) as f64) * se;
     Ok(MeanCi {

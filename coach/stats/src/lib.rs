@@ -44,7 +44,8 @@ pub use curve_fit::{
     eq1, fit_learning_curve, fit_learning_curve_at, CurveFit, FitStatus, FitSummary,
 };
 pub use descriptive::{
-    learning_curve, mean, mean_ci, sample_sd, standard_error, LearningCurve, MeanCi,
+    learning_curve, mean, mean_ci, mean_ci_from_moments, sample_sd, standard_error, LearningCurve,
+    MeanCi,
 };
 pub use friedman::{friedman, Friedman};
 pub use paired::{paired, Paired};

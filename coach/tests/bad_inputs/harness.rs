@@ -161,6 +161,39 @@ pub fn small_sweep<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     a
 }
 
+/// [`small_sweep`] saving its results as JSON lines (`--format jsonl`).
+pub fn jsonl_sweep<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = small_sweep(out, &["--format", "jsonl"]);
+    a.extend_from_slice(extra);
+    a
+}
+
+/// Waits until the dataset dir `dir` holds `n` whole chunk files (`.parquet`, renamed into place).
+pub fn wait_for_files(dir: &Path, n: usize) {
+    let started = Instant::now();
+    while started.elapsed() < LIMIT {
+        if parquet_files(dir).len() >= n {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    panic!("HANG: {} never held {n} chunk files", dir.display());
+}
+
+/// The `.parquet` files of the dataset dir `dir`, sorted (none when it does not exist).
+pub fn parquet_files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .map(|e| {
+            e.flatten()
+                .map(|e| e.path())
+                .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
 pub fn wait_for_lines(path: &Path, n: usize) {
     let started = Instant::now();
     while started.elapsed() < LIMIT {
