@@ -69,6 +69,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<policy::PyMlp>()?;
     m.add_function(wrap_pyfunction!(rollout::py_rollouts, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::py_sweep_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::py_sweep_append, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::py_sweep_done, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::py_sweep_summary, m)?)?;
     m.add_function(wrap_pyfunction!(tune::py_tune, m)?)?;
     m.add_function(wrap_pyfunction!(paper_protocol, m)?)?;
     m.add_function(wrap_pyfunction!(named_protocol, m)?)?;

@@ -29,6 +29,10 @@ __all__ = [
     "paper_protocol",
     "rollouts",
     "sweep",
+    "sweep_append",
+    "sweep_chunk",
+    "sweep_done",
+    "sweep_summary",
     "tune",
     "__version__",
 ]
@@ -199,8 +203,26 @@ def sweep(
     out: str | PathLike[str],
     threads: int = 0,
     resume: bool = False,
+    arrays: bool = True,
 ) -> dict[str, Any]:
-    """A whole sweep (``coach::sweep``): ``{"summary": ..., "schedules": [...], "out": ...}``."""
+    """A whole sweep (``coach::sweep``): ``{"summary": ..., "schedules": [...], "out": ..., "dataset": ...}``."""
+
+def sweep_chunk(
+    config: str | dict[str, Any] | None,
+    schedule: int,
+    chunk: int,
+    threads: int = 0,
+) -> bytes:
+    """One chunk of a sweep, computed: the bytes of its Parquet file."""
+
+def sweep_append(config: str | dict[str, Any] | None, out: str | PathLike[str], data: bytes) -> bool:
+    """Saves a chunk file's bytes into the dataset of ``out``; ``False`` if it was there already."""
+
+def sweep_done(config: str | dict[str, Any] | None, out: str | PathLike[str]) -> list[tuple[int, int]]:
+    """The ``(schedule, chunk)`` ids saved whole in ``out``, sorted."""
+
+def sweep_summary(config: str | dict[str, Any] | None, out: str | PathLike[str]) -> dict[str, Any]:
+    """The summary of the finished sweep in ``out``."""
 
 def tune(
     config: str | dict[str, Any] | None,

@@ -87,22 +87,25 @@ def sweep(
     out: str | os.PathLike[str] | None = None,
     threads: int = 0,
     resume: bool = False,
+    arrays: bool = True,
 ) -> dict[str, Any]:
     """Runs a sweep in Rust (the ``coachgym sweep`` CLI's engine) and returns its results.
 
     ``config``: ``None`` (the CLI's default: every baseline on both tasks), TOML or JSON text, or a dict in the
     sweep config format (``{"seed": 1, "learners": 64, "schedules": [{"name", "task", "policy", ...}]}``).
-    ``out``: where the results file goes (default a new temporary directory); ``resume=True`` continues an
-    interrupted sweep there. Ctrl-C stops it with finished chunks saved (``KeyboardInterrupt``).
+    ``out``: where the results go, a Parquet dataset ``out/results/`` with one file per chunk (default a new
+    temporary directory); ``resume=True`` continues an interrupted sweep there. Ctrl-C stops it with finished
+    chunks saved (``KeyboardInterrupt``).
 
-    Returns ``{"summary": ..., "schedules": [...], "out": path}``: the summary (ranking by retention, group
-    tests, metrics) as plain dicts, and per schedule ``name``, ``task``, ``policy`` and NumPy arrays
-    ``error_m`` (NaN for a miss), ``score``, ``alpha``, ``c`` (learners x trials), ``learner``,
-    ``total_reward``, ``ticks``.
+    Returns ``{"summary": ..., "schedules": [...], "out": path, "dataset": path}``: the summary (ranking by
+    retention, group tests, metrics) as plain dicts, and with ``arrays=True`` per schedule ``name``,
+    ``task``, ``policy`` and NumPy arrays ``error_m`` (NaN for a miss), ``score``, ``alpha``, ``c`` (learners x
+    trials), ``learner``, ``total_reward``, ``ticks``. Those hold the whole sweep in memory: for a large one
+    pass ``arrays=False`` and read the dataset, ``polars.scan_parquet(result["dataset"])``.
     """
     if out is None:
         out = tempfile.mkdtemp(prefix="coachgym-sweep-")
-    return _core.sweep(config, os.fspath(out), threads=threads, resume=resume)
+    return _core.sweep(config, os.fspath(out), threads=threads, resume=resume, arrays=arrays)
 
 
 def tune(
