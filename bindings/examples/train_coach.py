@@ -4,8 +4,11 @@ The policy is an MLP in the Rust policy format (``PolicySpec::Mlp``: 12 observat
 layers, two outputs mapped by a logistic to ``alpha`` in [0, 1] and ``c`` in [c_min, c_max]); ``--hidden 0``
 makes it linear. CMA-ES (the ``cma`` package) maximises the mean session return over a fixed set of training
 learners (common random numbers: every candidate meets the same learners). Then the trained policy and the
-baselines are evaluated on held-out learners by the same Rust rollouts, on retention: the mean error of the
-test trials (a miss counts as ``--miss-error`` m, the environment's default 0.5 m).
+baselines are evaluated on held-out learners (another seed, 200 by default) by the same Rust rollouts, on
+retention: the mean error of the test trials (a miss counts as ``--miss-error`` m, the environment's default
+0.5 m). Every policy meets the same held-out learners, so the trained policy is compared with each baseline by
+a paired test (``coachgym.paired``: the mean difference with its 95% interval and the Wilcoxon signed-rank p,
+Bonferroni-corrected over the baselines), and the verdict says plainly whether it beat each one.
 
     python bindings/examples/train_coach.py --generations 15 --out trained-coach.json
 
@@ -27,6 +30,7 @@ import numpy as np
 import coachgym
 
 SHORT_PROTOCOL = [("unassisted", 5), ("coached", 5), ("test", 5)]
+TRAINED = "trained (CMA-ES)"
 
 
 @dataclass(frozen=True)
@@ -106,7 +110,7 @@ def main(argv: list[str] | None = None) -> dict:
     p.add_argument("--popsize", type=int, default=8)
     p.add_argument("--sigma", type=float, default=0.5, help="CMA-ES initial step size")
     p.add_argument("--learners", type=int, default=32, help="training learners per candidate")
-    p.add_argument("--eval-learners", type=int, default=64, help="held-out learners for the comparison")
+    p.add_argument("--eval-learners", type=int, default=200, help="held-out learners for the comparison")
     p.add_argument("--seed", type=int, default=0, help="training learners are seeds seed..seed+learners-1")
     p.add_argument("--eval-seed", type=int, default=10_000, help="held-out learners' seed")
     p.add_argument("--miss-error", type=float, default=0.5, help="error a miss counts as, m")
@@ -156,12 +160,13 @@ def main(argv: list[str] | None = None) -> dict:
     reloaded = coachgym.PolicyFile.load(args.out)
     assert reloaded == trained
 
-    rows = {}
-    for name, policy in {**baselines(task), "trained (CMA-ES)": reloaded}.items():
+    rows, per_learner = {}, {}
+    for name, policy in {**baselines(task), TRAINED: reloaded}.items():
         r = coachgym.rollouts(policy, args.eval_learners, seed=args.eval_seed, protocol=protocol,
                               threads=args.threads)
         ret = retention(r, args.miss_error)
         base = baseline_error(r, args.miss_error)
+        per_learner[name] = ret
         rows[name] = {
             "retention_m": float(ret.mean()),
             "retention_se_m": float(ret.std(ddof=1) / np.sqrt(len(ret))) if len(ret) > 1 else 0.0,
@@ -173,9 +178,40 @@ def main(argv: list[str] | None = None) -> dict:
     for name, row in rows.items():
         print(f"{name:32s} {row['retention_m']:9.4f} +- {row['retention_se_m']:.4f} "
               f"{row['improvement_m']:16.4f} {row['mean_return']:8.3f}")
+    comparisons = compare(per_learner)
+    print(f"\n{TRAINED} minus each baseline, paired over the same learners (negative: trained retains better)")
+    for c in comparisons:
+        print(f"  vs {c['baseline']:30s} {c['mean_diff_m']:+.4f} m [{c['lower_m']:+.4f}, {c['upper_m']:+.4f}]"
+              f"  p = {c['p_bonferroni']:.3g}  better for {c['trained_better']}/{c['n']}  -> {c['verdict']}")
     print(f"\nsaved {args.out}")
-    return {"history": history, "rows": rows, "policy": str(args.out), "elapsed_s": elapsed,
-            "task": task, "spec": json.loads(reloaded.to_json())}
+    return {"history": history, "rows": rows, "comparisons": comparisons, "policy": str(args.out),
+            "elapsed_s": elapsed, "task": task, "spec": json.loads(reloaded.to_json())}
+
+
+def compare(per_learner: dict[str, np.ndarray]) -> list[dict]:
+    """The trained policy against each baseline: paired difference of retention (trained minus baseline, m),
+    its 95% interval, the Wilcoxon signed-rank p with Bonferroni correction, and a plain verdict."""
+    trained = per_learner[TRAINED]
+    others = [name for name in per_learner if name != TRAINED]
+    out = []
+    for name in others:
+        if np.array_equal(trained, per_learner[name]):
+            out.append({"baseline": name, "n": len(trained), "mean_diff_m": 0.0, "lower_m": 0.0,
+                        "upper_m": 0.0, "p_bonferroni": 1.0, "trained_better": 0,
+                        "verdict": "identical on every learner"})
+            continue
+        r = coachgym.paired(trained.tolist(), per_learner[name].tolist())
+        p = min(1.0, r["p"] * len(others))
+        if r["mean_diff"] < 0 and p < 0.05:
+            verdict = "trained retains better"
+        elif r["mean_diff"] > 0 and p < 0.05:
+            verdict = "trained retains WORSE"
+        else:
+            verdict = "no significant difference"
+        out.append({"baseline": name, "n": r["n"], "mean_diff_m": r["mean_diff"], "lower_m": r["lower"],
+                    "upper_m": r["upper"], "p_bonferroni": p, "trained_better": r["x_lower"],
+                    "verdict": verdict})
+    return out
 
 
 if __name__ == "__main__":

@@ -3,7 +3,7 @@
 //!
 //! Each class wraps one Rust type: [`env::PyEnv`] an `AnyEnv`, [`vec_env::PyVecEnv`] a `VectorEnv` stepped on
 //! rayon, [`policy::PyPolicyFile`] a `PolicyFile`, [`policy::PyMlp`] an `Mlp`; [`rollout::py_rollouts`] runs
-//! `coach::rollout::rollouts`, [`sweep::py_sweep`] a whole `coach::sweep`, [`tune::py_tune`] a whole `coachgym tune`. The names Python shows (observation
+//! `coach::rollout::rollouts`, [`sweep::py_sweep`] a whole `coach::sweep`, [`tune::py_tune`] a whole `coachgym tune`, [`stats::py_paired`] a paired comparison. The names Python shows (observation
 //! fields, trial kinds, paper protocols) come from the Rust constants. Rust errors arrive as the exceptions of
 //! [`error`], never as a crash of the interpreter.
 
@@ -13,6 +13,7 @@ pub mod info;
 pub mod options;
 pub mod policy;
 pub mod rollout;
+pub mod stats;
 pub mod sweep;
 pub mod tune;
 pub mod vec_env;
@@ -70,6 +71,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rollout::py_rollouts, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(tune::py_tune, m)?)?;
+    m.add_function(wrap_pyfunction!(stats::py_paired, m)?)?;
     m.add_function(wrap_pyfunction!(paper_protocol, m)?)?;
     m.add_function(wrap_pyfunction!(named_protocol, m)?)?;
     m.add_function(wrap_pyfunction!(action_bounds, m)?)?;

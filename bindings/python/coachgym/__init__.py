@@ -19,6 +19,7 @@ from coachgym._core import (
     PolicyFile,
     SolverError,
     __version__,
+    paired,
 )
 from coachgym._registration import ENVS, register_envs
 from coachgym.envs import BallReturnEnv, CoachEnv, TargetHittingEnv
@@ -51,6 +52,7 @@ __all__ = [
     "__version__",
     "mlp_actions",
     "mlp_policy",
+    "paired",
     "rollouts",
     "sweep",
     "tune",

@@ -26,6 +26,7 @@ __all__ = [
     "action_bounds",
     "env_doc",
     "named_protocol",
+    "paired",
     "paper_protocol",
     "rollouts",
     "sweep",
@@ -211,6 +212,9 @@ def tune(
     resume: bool = False,
 ) -> dict[str, Any]:
     """A whole ``coachgym tune``: the report ``coachgym tune --json`` prints."""
+
+def paired(x: list[float], y: list[float], level: float = 0.95) -> dict[str, Any]:
+    """Paired comparison of ``x`` against ``y`` (differences ``x - y``), Rust ``coachgym_stats::paired``."""
 
 def env_doc(task: str) -> str:
     """The docs of ``task``'s environment (Markdown), as Rust's ``Task::env_doc``."""
