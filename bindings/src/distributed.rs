@@ -3,7 +3,7 @@
 
 use crate::error::{guard, Error};
 use coachgym_coach::sweep::{
-    chunk_ids, compute_chunk, config_from_wire, config_to_wire, ChunkId, ChunkStore, SweepConfig,
+    chunk_ids, compute_chunk, config_from_wire, config_to_wire, ChunkStore, SweepConfig,
 };
 use coachgym_coach::tune::{
     evaluate_candidate, run, tune_config_from_wire, tune_config_to_wire, CandidateEvaluator,
@@ -48,15 +48,9 @@ pub fn sweep_chunks(config: &str) -> PyResult<Vec<(usize, u64, String, u64, u64)
     let c = config_from_wire(config).map_err(Error::from)?;
     Ok(chunk_ids(&c)
         .into_iter()
-        .map(|id| {
-            let r = c.chunk_learners(id.chunk);
-            (
-                id.schedule,
-                id.chunk,
-                c.schedules[id.schedule].name.clone(),
-                r.start,
-                r.end,
-            )
+        .map(|(s, k)| {
+            let r = c.chunk_learners(k);
+            (s, k, c.schedules[s].name.clone(), r.start, r.end)
         })
         .collect())
 }
@@ -75,7 +69,7 @@ pub fn sweep_compute_chunk<'py>(
     let record = py.detach(|| {
         guard(|| {
             let c = config_from_wire(config)?;
-            Ok(compute_chunk(&c, ChunkId { schedule, chunk }, threads)?)
+            Ok(compute_chunk(&c, (schedule, chunk), threads)?)
         })
     })?;
     Ok(PyBytes::new(py, &record))
@@ -98,10 +92,6 @@ impl PySweepStore {
     }
 }
 
-fn pairs(ids: Vec<ChunkId>) -> Vec<(usize, u64)> {
-    ids.into_iter().map(|i| (i.schedule, i.chunk)).collect()
-}
-
 #[pymethods]
 impl PySweepStore {
     /// `SweepStore(out, config, resume=False, progress=False)`: locks `out` and starts its results file for
@@ -121,12 +111,12 @@ impl PySweepStore {
 
     /// The chunks saved, as `(schedule, chunk)` pairs.
     fn done(&self) -> PyResult<Vec<(usize, u64)>> {
-        self.with(|s| Ok(pairs(s.done())))
+        self.with(|s| Ok(s.done()))
     }
 
     /// The chunks still to compute, as `(schedule, chunk)` pairs.
     fn missing(&self) -> PyResult<Vec<(usize, u64)>> {
-        self.with(|s| Ok(pairs(s.missing())))
+        self.with(|s| Ok(s.missing()))
     }
 
     /// Learner sessions saved.
@@ -137,8 +127,8 @@ impl PySweepStore {
     /// Saves one record durably; returns `(schedule, chunk, new)`, `new` false for a chunk already saved.
     fn append(&self, record: &[u8]) -> PyResult<(usize, u64, bool)> {
         self.with(|s| {
-            let (id, new) = s.append(record)?;
-            Ok((id.schedule, id.chunk, new))
+            let ((schedule, chunk), new) = s.append(record)?;
+            Ok((schedule, chunk, new))
         })
     }
 

@@ -108,23 +108,21 @@ def local_sweep(tmp_path_factory) -> Path:
 
 
 def assert_same_sweep(a: Path, b: Path) -> None:
-    """Every table, plot and the summary the same bytes; the results file the same header and chunk lines."""
-    files = sorted(p.name for p in a.iterdir() if p.name != ".lock")
-    assert "summary.json" in files and "retention.csv" in files
-    assert files == sorted(p.name for p in b.iterdir() if p.name != ".lock")
-    for name in files:
-        if name == "results.jsonl":
-            la, lb = (p.joinpath(name).read_text().splitlines() for p in (a, b))
-            assert la[0] == lb[0] and sorted(la[1:]) == sorted(lb[1:]), "results.jsonl holds other chunks"
-        else:
-            assert a.joinpath(name).read_bytes() == b.joinpath(name).read_bytes(), f"{name} differs"
+    """Every table, plot, the summary and every chunk file of the results dataset the same bytes."""
+    def files(d: Path) -> list[str]:
+        return sorted(str(p.relative_to(d)) for p in d.rglob("*") if p.is_file() and p.name != ".lock")
+
+    names = files(a)
+    assert "summary.json" in names and "retention.csv" in names
+    assert sum(n.startswith("results/") for n in names) == 15
+    assert names == files(b)
+    for name in names:
+        assert a.joinpath(name).read_bytes() == b.joinpath(name).read_bytes(), f"{name} differs"
 
 
 def chunks_in(out: Path) -> int:
-    try:
-        return len(out.joinpath("results.jsonl").read_text().splitlines()) - 1
-    except FileNotFoundError:
-        return 0
+    """Chunk files saved whole in the out dir's results dataset."""
+    return len(list(out.glob("results/*.parquet")))
 
 
 def test_ray_sweep_is_the_local_sweep_byte_for_byte(cluster, local_sweep, tmp_path):
@@ -210,7 +208,7 @@ def test_a_node_of_another_version_is_refused_naming_both(cluster, tmp_path):
     assert r.returncode != 0
     assert "VersionMismatchError" in r.stderr, r.stderr
     assert f"runs coachgym {coachgym.__version__}, the driver runs coachgym 0.0.0-other" in r.stderr, r.stderr
-    assert not out.joinpath("results.jsonl").exists(), "nothing is written before the versions are checked"
+    assert not out.joinpath("results").exists(), "nothing is written before the versions are checked"
 
 
 def test_a_ray_tune_with_a_killed_worker_writes_the_local_report_and_policy(cluster, tmp_path):

@@ -27,9 +27,14 @@ __all__ = [
     "action_bounds",
     "env_doc",
     "named_protocol",
+    "paired",
     "paper_protocol",
     "rollouts",
     "sweep",
+    "sweep_append",
+    "sweep_chunk",
+    "sweep_done",
+    "sweep_summary",
     "sweep_chunks",
     "sweep_compute_chunk",
     "sweep_wire_config",
@@ -207,8 +212,26 @@ def sweep(
     out: str | PathLike[str],
     threads: int = 0,
     resume: bool = False,
+    arrays: bool = True,
 ) -> dict[str, Any]:
-    """A whole sweep (``coach::sweep``): ``{"summary": ..., "schedules": [...], "out": ...}``."""
+    """A whole sweep (``coach::sweep``): ``{"summary": ..., "schedules": [...], "out": ..., "dataset": ...}``."""
+
+def sweep_chunk(
+    config: str | dict[str, Any] | None,
+    schedule: int,
+    chunk: int,
+    threads: int = 0,
+) -> bytes:
+    """One chunk of a sweep, computed: the bytes of its Parquet file."""
+
+def sweep_append(config: str | dict[str, Any] | None, out: str | PathLike[str], data: bytes) -> bool:
+    """Saves a chunk file's bytes into the dataset of ``out``; ``False`` if it was there already."""
+
+def sweep_done(config: str | dict[str, Any] | None, out: str | PathLike[str]) -> list[tuple[int, int]]:
+    """The ``(schedule, chunk)`` ids saved whole in ``out``, sorted."""
+
+def sweep_summary(config: str | dict[str, Any] | None, out: str | PathLike[str]) -> dict[str, Any]:
+    """The summary of the finished sweep in ``out``."""
 
 def tune(
     config: str | dict[str, Any] | None,
@@ -219,6 +242,9 @@ def tune(
     resume: bool = False,
 ) -> dict[str, Any]:
     """A whole ``coachgym tune``: the report ``coachgym tune --json`` prints."""
+
+def paired(x: list[float], y: list[float], level: float = 0.95) -> dict[str, Any]:
+    """Paired comparison of ``x`` against ``y`` (differences ``x - y``), Rust ``coachgym_stats::paired``."""
 
 def env_doc(task: str) -> str:
     """The docs of ``task``'s environment (Markdown), as Rust's ``Task::env_doc``."""
