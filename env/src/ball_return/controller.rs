@@ -120,38 +120,82 @@ impl Controller {
     /// One tick. Never panics; the force is finite and within the peak for any input. A non-finite time gives
     /// zero force and leaves the state untouched; a non-finite device position gives zero force.
     pub fn tick(&mut self, m: &Measurement) -> Command {
+        let s = self.advance(m);
+        Command {
+            force_n: s.force_n,
+            operator_racket_m: s.operator_racket_m,
+            ideal_racket_m: s.ideal_racket_m,
+            ideal_device_m: s.ideal_device_m,
+            guided_racket_m: s.guided_racket_m,
+            ball_estimate: s.ball_estimate,
+            plan: if s.planned {
+                self.plan().copied()
+            } else {
+                None
+            },
+        }
+    }
+
+    /// [`Controller::tick`] without copying the plan into the output (read it with [`Controller::plan`]):
+    /// the per-tick form the simulated trial and the rig both run.
+    #[inline]
+    pub fn advance(&mut self, m: &Measurement) -> TickOut {
         let p_r = self.teleop.to_racket(m.device_m);
-        let mut cmd = Command {
+        let mut out = TickOut {
             force_n: [0.0; 2],
             operator_racket_m: p_r,
             ideal_racket_m: None,
             ideal_device_m: None,
             guided_racket_m: p_r,
             ball_estimate: None,
-            plan: None,
+            planned: false,
         };
         if !m.t_s.is_finite() {
-            return cmd;
+            return out;
         }
-        let est = match m.ball_m {
-            Some(z) => self.estimator.update(m.t_s, z),
-            None => self.estimator.last(),
-        };
-        let ball = est.map(|e| e.predict(m.t_s, self.g));
+        let ball = match m.ball_m {
+            Some(z) => self.estimator.update_ref(m.t_s, z),
+            None => self.estimator.last_ref(),
+        }
+        .map(|e| e.predict(m.t_s, self.g));
         let plan = self.planner.update(m.t_s, ball, p_r);
-        cmd.ball_estimate = ball;
-        cmd.plan = plan;
+        out.ball_estimate = ball;
         if let Some(plan) = plan {
+            out.planned = true;
             let p_i = plan.racket_at(m.t_s);
             if p_i[0].is_finite() && p_i[1].is_finite() {
-                cmd.ideal_racket_m = Some(p_i);
-                cmd.ideal_device_m = Some(self.teleop.to_device(p_i));
-                cmd.guided_racket_m = blend(p_r, p_i, self.alpha);
-                cmd.force_n = guidance_force(&self.law, p_r, p_i, self.alpha);
+                out.ideal_racket_m = Some(p_i);
+                out.ideal_device_m = Some(self.teleop.to_device(p_i));
+                out.guided_racket_m = blend(p_r, p_i, self.alpha);
+                out.force_n = guidance_force(&self.law, p_r, p_i, self.alpha);
             }
         }
-        cmd
+        out
     }
+
+    /// The plan in force (the newest), if any.
+    pub fn plan(&self) -> Option<&Plan> {
+        self.planner.newest()
+    }
+}
+
+/// One tick's output without the plan: [`Command`] less its `plan` field, which [`Controller::plan`] reads.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TickOut {
+    /// Force to render on the Touch, N per axis (see [`Command::force_n`]).
+    pub force_n: [f64; 2],
+    /// The operator's racket command p_r, m.
+    pub operator_racket_m: [f64; 2],
+    /// The ideal racket position p_i (Eqs. 12/14), m; `None` before vision starts.
+    pub ideal_racket_m: Option<[f64; 2]>,
+    /// The ideal stylus position, m.
+    pub ideal_device_m: Option<[f64; 2]>,
+    /// The guided command p_t (Eq. 15), m.
+    pub guided_racket_m: [f64; 2],
+    /// The estimator's ball state at this tick, if warmed up.
+    pub ball_estimate: Option<BallState>,
+    /// Whether a plan is in force this tick ([`Command::plan`] is `Some`).
+    pub planned: bool,
 }
 
 #[cfg(test)]

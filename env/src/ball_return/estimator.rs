@@ -59,12 +59,21 @@ pub struct Estimator {
     prev_avg: Option<[f64; 2]>,
     v_bar: Option<[f64; 2]>,
     last: Option<Estimate>,
+    /// Per-tick constants, computed once with the operations `update` would repeat: `g / f` (PV Eq. 4's
+    /// gravity step), the 20 ms lag, the curvature bias `g/2 * 140 dt^2` and `g * 0.5 dt`.
+    g_step: f64,
+    lag_p: f64,
+    bias: f64,
+    dv_half: f64,
 }
 
 impl Estimator {
     /// A fresh estimator: gains `k = [k_x, k_y]`, gravity `g` (m/s^2, the simulated world's `c^2 g`),
     /// sampling frequency `f` (Hz), and whether to compensate the latency.
     pub fn new(k: [f64; 2], g: f64, f: f64, compensate: bool) -> Self {
+        let dt = 1.0 / f;
+        let lag_p = (WINDOW / 2) as f64 * dt; // 20 ms
+        let lag_v = lag_p + 0.5 * dt; // 20.5 ms
         Self {
             k,
             g,
@@ -77,6 +86,10 @@ impl Estimator {
             prev_avg: None,
             v_bar: None,
             last: None,
+            g_step: g / f,
+            lag_p,
+            bias: 0.5 * g * WINDOW_M2 * dt * dt,
+            dv_half: g * (lag_v - lag_p),
         }
     }
 
@@ -90,14 +103,28 @@ impl Estimator {
         self.last
     }
 
+    /// [`Estimator::last`] by reference.
+    pub fn last_ref(&self) -> Option<&Estimate> {
+        self.last.as_ref()
+    }
+
     /// Feeds the camera sample `z` (ball centre, m) taken at `t_s` and returns the newest estimate
     /// (`None` during the warm-up). Samples are assumed 1/f apart.
     pub fn update(&mut self, t_s: f64, z: [f64; 2]) -> Option<Estimate> {
+        self.update_ref(t_s, z).copied()
+    }
+
+    /// [`Estimator::update`] returning the estimate by reference: the per-tick form.
+    #[inline]
+    pub fn update_ref(&mut self, t_s: f64, z: [f64; 2]) -> Option<&Estimate> {
         if !(t_s.is_finite() && z[0].is_finite() && z[1].is_finite()) {
-            return self.last;
+            return self.last.as_ref();
         }
         let old = std::mem::replace(&mut self.buf[self.head], z);
-        self.head = (self.head + 1) % WINDOW;
+        self.head += 1;
+        if self.head == WINDOW {
+            self.head = 0;
+        }
         self.count += 1;
         if self.head == 0 {
             self.sum = self
@@ -117,7 +144,7 @@ impl Estimator {
         let v_tilde = [self.f * (avg[0] - prev[0]), self.f * (avg[1] - prev[1])];
         // PV Eq. 4: gravity prediction from the previous frame's initial velocity (started at v_tilde).
         let v_b = match self.v_bar {
-            Some(vb) => [vb[0], vb[1] - self.g / self.f],
+            Some(vb) => [vb[0], vb[1] - self.g_step],
             None => v_tilde,
         };
         // PV Eq. 3: correction toward the camera velocity.
@@ -126,13 +153,11 @@ impl Estimator {
             (1.0 - self.k[1]) * v_b[1] + self.k[1] * v_tilde[1],
         ]);
         let state = if self.compensate {
-            let dt = 1.0 / self.f;
-            let lag_p = (WINDOW / 2) as f64 * dt; // 20 ms
-            let lag_v = lag_p + 0.5 * dt; // 20.5 ms
-            let p_c = [avg[0], avg[1] + 0.5 * self.g * WINDOW_M2 * dt * dt];
-            let v_c = [v_b[0], v_b[1] - self.g * (lag_v - lag_p)]; // velocity at t_n - 20 ms
+            // Back by the 20 ms lag with the curvature bias added back, then ballistically forward to t_n.
+            let p_c = [avg[0], avg[1] + self.bias];
+            let v_c = [v_b[0], v_b[1] - self.dv_half]; // velocity at t_n - 20 ms
             BallState {
-                t_s: t_s - lag_p,
+                t_s: t_s - self.lag_p,
                 p_m: p_c,
                 v_m_per_s: v_c,
             }
@@ -149,15 +174,14 @@ impl Estimator {
             // A wild (finite but huge) sample overflowed: keep the last estimate and restart the velocity filter,
             // which recovers once the sample has left the window.
             self.v_bar = None;
-            return self.last;
+            return self.last.as_ref();
         }
-        let e = Estimate {
+        self.last = Some(Estimate {
             state,
             v_b_m_per_s: v_b,
             v_tilde_m_per_s: v_tilde,
-        };
-        self.last = Some(e);
-        self.last
+        });
+        self.last.as_ref()
     }
 }
 

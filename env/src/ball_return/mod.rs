@@ -21,7 +21,7 @@ pub use config::{
     BallReturnConfig, CameraConfig, ContactConfig, DevicesConfig, EstimatorConfig, ForceLawConfig,
     PlannerConfig, SceneConfig, DT_S,
 };
-pub use controller::{Command, Controller, Measurement, MAX_TARGET_X_M, MAX_TARGET_Y_M};
+pub use controller::{Command, Controller, Measurement, TickOut, MAX_TARGET_X_M, MAX_TARGET_Y_M};
 pub use devices::{HandDevice, RobotArm, Teleop};
 pub use estimator::Estimator;
 pub use operator::{IdealOperator, Operator, OperatorObs, StillOperator};

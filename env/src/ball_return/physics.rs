@@ -103,6 +103,16 @@ pub fn crossing(ball: &BallState, r0: [f64; 2], r1: [f64; 2], dt: f64, g: f64) -
     }
     let v_r = [(r1[0] - r0[0]) / dt, (r1[1] - r0[1]) / dt];
     let b = ball.v_m_per_s[1] - v_r[1];
+    // h is concave (g > 0) and positive at s = 0, so if it is still clearly positive at s = dt there is no root
+    // in the tick: skip the square root. The margin (1e-9 of the terms) is far wider than the rounding of
+    // either this test or the root below, so the answer is the one the root gives, to the bit.
+    if g > 0.0 {
+        let fall = 0.5 * g * dt * dt;
+        let h1 = h0 + b * dt - fall;
+        if h1 > 1e-9 * (h0 + (b * dt).abs() + fall) {
+            return None;
+        }
+    }
     // h(s) = h0 + b s - g/2 s^2 = 0, positive root in the form that does not cancel when b < 0.
     let root = (b * b + 2.0 * g * h0).sqrt();
     let s = if b <= 0.0 {

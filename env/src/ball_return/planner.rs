@@ -181,13 +181,57 @@ impl PlannerParams {
     }
 }
 
+/// The parts of PV Eqs. 5-13 that depend only on the [`PlannerParams`] (the target's rise and gravity), computed
+/// once per trial with the very operations [`plan`] would use per tick, so a plan made with them is the same
+/// to the bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanConstants {
+    /// `2 g`, m/s^2.
+    two_g: f64,
+    /// `sqrt(g / (2 (y_t - y_h)))` of PV Eq. 9, 1/s.
+    x_gain: f64,
+    /// `v_check_y = sqrt(2 g (y_t - y_h))` of PV Eq. 9, m/s.
+    v_check_y: f64,
+    /// `v_check_y / g`: the rise time of PV Eq. 8, s.
+    t_up: f64,
+}
+
+impl PlanConstants {
+    /// The constants of `pp`.
+    pub fn new(pp: &PlannerParams) -> Self {
+        let g = pp.g;
+        let rise = pp.target_m[1] - pp.y_h_m;
+        let v_check_y = (2.0 * g * rise).sqrt();
+        Self {
+            two_g: 2.0 * g,
+            x_gain: (g / (2.0 * rise)).sqrt(),
+            v_check_y,
+            t_up: v_check_y / g,
+        }
+    }
+}
+
 /// PV Eqs. 5-13 from the ball state `ball` (at `ball.t_s`), with vision started at `t_0` with the racket at `p_0`.
 /// `None` if the ball will not come down to y_h (PV Eq. 5's root is not real or lies in the past).
+/// The straightforward form (constants computed on the spot); the tick uses [`plan_with`].
+#[cfg_attr(not(test), allow(dead_code))]
 pub fn plan(pp: &PlannerParams, ball: &BallState, t_0: f64, p_0_m: [f64; 2]) -> Option<Plan> {
+    plan_with(pp, &PlanConstants::new(pp), ball, t_0, p_0_m)
+}
+
+/// [`plan`] with the per-trial constants `k` (of the same `pp`) computed beforehand: the per-tick form.
+#[inline]
+pub fn plan_with(
+    pp: &PlannerParams,
+    k: &PlanConstants,
+    ball: &BallState,
+    t_0: f64,
+    p_0_m: [f64; 2],
+) -> Option<Plan> {
     let g = pp.g;
     let [x_b, y_b] = ball.p_m;
     let [v_bx, v_by] = ball.v_m_per_s;
-    let disc = v_by * v_by + 2.0 * g * (y_b - pp.y_h_m);
+    let disc = v_by * v_by + k.two_g * (y_b - pp.y_h_m);
     if disc.is_nan() || disc < 0.0 {
         return None;
     }
@@ -198,13 +242,8 @@ pub fn plan(pp: &PlannerParams, ball: &BallState, t_0: f64, p_0_m: [f64; 2]) -> 
     let dt = t_2 - ball.t_s;
     let v_hat = [v_bx, -g * dt + v_by]; // PV Eq. 6
     let x_h = x_b + v_bx * dt; // PV Eq. 7
-    let [x_t, y_t] = pp.target_m;
-    let rise = y_t - pp.y_h_m;
-    let v_check = [
-        (x_t - x_h) * (g / (2.0 * rise)).sqrt(),
-        (2.0 * g * rise).sqrt(),
-    ]; // PV Eq. 9
-    let t_3 = v_check[1] / g + t_2; // PV Eq. 8
+    let v_check = [(pp.target_m[0] - x_h) * k.x_gain, k.v_check_y]; // PV Eq. 9
+    let t_3 = k.t_up + t_2; // PV Eq. 8
     let v_r2 = racket_velocity_for(&pp.contact, v_hat, v_check); // PV Eq. 10
     let t_1 = (t_2 - pp.hitting_duration_s).max(t_0);
     let half_t = 0.5 * (t_2 - t_1);
@@ -228,6 +267,7 @@ pub fn plan(pp: &PlannerParams, ball: &BallState, t_0: f64, p_0_m: [f64; 2]) -> 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Planner {
     params: PlannerParams,
+    constants: PlanConstants,
     start: Option<(f64, [f64; 2])>,
     newest: Option<Plan>,
     latched: bool,
@@ -238,6 +278,7 @@ impl Planner {
     pub fn new(params: PlannerParams) -> Self {
         Self {
             params,
+            constants: PlanConstants::new(&params),
             start: None,
             newest: None,
             latched: false,
@@ -250,33 +291,39 @@ impl Planner {
     }
 
     /// Replans at `t_s` from the ball estimate carried to `t_s` (if any), with the operator's racket command
-    /// `racket_m`. Returns the plan in force.
+    /// `racket_m`. Returns the plan in force (by reference: the tick copies nothing it does not need).
+    #[inline]
     pub fn update(
         &mut self,
         t_s: f64,
         ball: Option<BallState>,
         racket_m: [f64; 2],
-    ) -> Option<Plan> {
-        if let Some(p) = self.newest {
+    ) -> Option<&Plan> {
+        if let Some(p) = &self.newest {
             if t_s >= p.t_2 {
                 self.latched = true;
             }
         }
         if self.latched {
-            return self.newest;
+            return self.newest.as_ref();
         }
         let ball = ball?;
         if self.start.is_none() {
             if !(racket_m[0].is_finite() && racket_m[1].is_finite()) {
-                return self.newest;
+                return self.newest.as_ref();
             }
             self.start = Some((t_s, racket_m));
         }
         let (t_0, p_0) = self.start.expect("set above");
-        if let Some(p) = plan(&self.params, &ball, t_0, p_0) {
+        if let Some(p) = plan_with(&self.params, &self.constants, &ball, t_0, p_0) {
             self.newest = Some(p);
         }
-        self.newest
+        self.newest.as_ref()
+    }
+
+    /// The newest plan (the one in force), if any.
+    pub fn newest(&self) -> Option<&Plan> {
+        self.newest.as_ref()
     }
 }
 
@@ -380,13 +427,13 @@ mod tests {
         let (pp, ball) = setup();
         let mut pl = Planner::new(pp);
         assert!(pl.update(0.04, None, [0.5, 0.9]).is_none());
-        let p1 = pl.update(0.05, Some(ball), [0.5, 0.9]).unwrap();
+        let p1 = *pl.update(0.05, Some(ball), [0.5, 0.9]).unwrap();
         assert_eq!(p1.t_0, 0.05);
-        let p2 = pl
+        let p2 = *pl
             .update(0.06, Some(ball.at(0.06, pp.g)), [0.6, 0.9])
             .unwrap();
         assert_eq!(p2.p_0_m, [0.5, 0.9]);
-        let latched = pl
+        let latched = *pl
             .update(
                 p2.t_2 + 1e-3,
                 Some(ball.at(p2.t_2 + 1e-3, pp.g)),
@@ -400,6 +447,6 @@ mod tests {
             p_m: [0.5, 1.0],
             v_m_per_s: [0.0, 3.0],
         };
-        assert_eq!(pl.update(up.t_s, Some(up), [0.0, 0.0]).unwrap(), p2);
+        assert_eq!(*pl.update(up.t_s, Some(up), [0.0, 0.0]).unwrap(), p2);
     }
 }

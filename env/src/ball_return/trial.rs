@@ -175,6 +175,17 @@ fn report(c: &Crossing, plan: Option<Plan>) -> ContactReport {
     }
 }
 
+/// `max(max_norm, |f|)` with `|f|` by `hypot`, skipping the `hypot` call when the squared norm shows it cannot
+/// exceed `max_norm` (its rounding is far inside the 1e-9 margin), so the result is the same to the bit.
+#[inline]
+fn max_norm_update(max_norm: f64, f: [f64; 2]) -> f64 {
+    let sq = f[0] * f[0] + f[1] * f[1];
+    if sq < max_norm * max_norm * (1.0 - 1e-9) || (max_norm == 0.0 && f[0] == 0.0 && f[1] == 0.0) {
+        return max_norm;
+    }
+    max_norm.max(f[0].hypot(f[1]))
+}
+
 /// Runs one trial. Camera noise is drawn from `rng` (give it `rng::stream(.., Purpose::Camera)`); `trace`
 /// receives the first `trace.len()` ticks (pass `&mut []` for none).
 pub fn run_trial<O: Operator, R: Rng + ?Sized>(
@@ -208,22 +219,20 @@ pub fn run_trial<O: Operator, R: Rng + ?Sized>(
     let mut arm = RobotArm::new(&cfg.devices, cfg.scene.racket_start_m);
     let mut racket_prev = arm.r_m;
     let (mut max_f, mut max_norm) = (0.0f64, 0.0f64);
-    let mut final_plan = None;
     let mut traced = 0;
     let n_max = (cfg.t_max_s() / dt).ceil() as usize;
-    for n in 0..=n_max {
+    for n in 0..n_max + 1 {
         let t = n as f64 * dt;
         let ball = ball0.at(t, g);
         let z = match &noise {
             Some(d) => [ball.p_m[0] + d.sample(rng), ball.p_m[1] + d.sample(rng)],
             None => ball.p_m,
         };
-        let cmd = ctrl.tick(&Measurement {
+        let cmd = ctrl.advance(&Measurement {
             t_s: t,
             ball_m: Some(z),
             device_m: hand.x_m,
         });
-        final_plan = cmd.plan.or(final_plan);
         if O::RIGID {
             if let (Some(p), Some(d)) = (cmd.ideal_racket_m, cmd.ideal_device_m) {
                 hand.v_m_per_s = [(d[0] - hand.x_m[0]) / dt, (d[1] - hand.x_m[1]) / dt];
@@ -234,7 +243,7 @@ pub fn run_trial<O: Operator, R: Rng + ?Sized>(
         }
         let racket = arm.r_m;
         max_f = max_f.max(cmd.force_n[0].abs()).max(cmd.force_n[1].abs());
-        max_norm = max_norm.max(cmd.force_n[0].hypot(cmd.force_n[1]));
+        max_norm = max_norm_update(max_norm, cmd.force_n);
         if let Some(slot) = trace.get_mut(n) {
             let nan2 = [f64::NAN; 2];
             *slot = TickTrace {
@@ -250,6 +259,7 @@ pub fn run_trial<O: Operator, R: Rng + ?Sized>(
         }
         if n > 0 {
             if let Some(c) = crossing(&ball0.at(t - dt, g), racket_prev, racket, dt, g) {
+                let final_plan = ctrl.plan().copied();
                 let contact = report(&c, final_plan);
                 let x_offset_m = c.ball.p_m[0] - c.racket_m[0];
                 let outcome = if x_offset_m.abs() <= cfg.contact.racket_half_width_m {
@@ -297,7 +307,7 @@ pub fn run_trial<O: Operator, R: Rng + ?Sized>(
         contact: None,
         max_force_n: max_f,
         max_force_norm_n: max_norm,
-        final_plan,
+        final_plan: ctrl.plan().copied(),
         ticks: n_max + 1,
         traced,
     })

@@ -18,7 +18,7 @@ use crate::ball_return::config::BallReturnConfig;
 use crate::ball_return::devices::{Intent, Teleop};
 use crate::ball_return::operator::{Operator, OperatorObs};
 use crate::ball_return::physics::BallState;
-use crate::ball_return::planner::{plan, PlannerParams};
+use crate::ball_return::planner::{plan_with, PlanConstants, PlannerParams};
 use crate::ball_return::trial::TrialOutcome;
 
 /// Number of features of a ball-return learner.
@@ -127,6 +127,7 @@ pub fn population(preset: Preset) -> Population<FEATURES> {
 #[derive(Debug, Clone, Copy)]
 pub struct LearnerOperator {
     params: PlannerParams,
+    constants: PlanConstants,
     teleop: Teleop,
     timing_s: f64,
     /// `lambda * alpha`: the share of the way toward the ideal the learner yields to.
@@ -164,6 +165,7 @@ impl LearnerOperator {
         };
         Self {
             params,
+            constants: PlanConstants::new(&params),
             teleop,
             timing_s,
             yield_share: acceptance * alpha,
@@ -198,7 +200,7 @@ impl Operator for LearnerOperator {
             p_m: obs.ball_m,
             v_m_per_s: obs.ball_v_m_per_s,
         };
-        let Some(p) = plan(&self.params, &ball, t_0, p_0) else {
+        let Some(p) = plan_with(&self.params, &self.constants, &ball, t_0, p_0) else {
             return Intent {
                 p_m: obs.device_m,
                 ..Intent::default()
