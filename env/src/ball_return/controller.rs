@@ -200,6 +200,7 @@ pub struct TickOut {
 
 #[cfg(test)]
 mod tests {
+    use super::super::estimator::WINDOW;
     use super::*;
 
     #[test]
@@ -265,6 +266,161 @@ mod tests {
             } else {
                 assert!(cmd.plan.is_some() && cmd.ideal_racket_m.is_some());
             }
+        }
+    }
+
+    /// The straightforward tick, written from the equations with every constant computed on the spot (PV
+    /// Eqs. 2-4 on a plain sample history, [`super::super::planner::plan`], PV Eqs. 15-16): the reference the
+    /// optimised [`Controller::tick`] must match bit for bit (EnvPool-style parity).
+    struct Reference {
+        cfg: BallReturnConfig,
+        target: [f64; 2],
+        alpha: f64,
+        history: Vec<[f64; 2]>,
+        sum: [f64; 2],
+        prev_avg: Option<[f64; 2]>,
+        v_bar: Option<[f64; 2]>,
+        start: Option<(f64, [f64; 2])>,
+        plan: Option<Plan>,
+    }
+
+    impl Reference {
+        fn tick(&mut self, t: f64, z: [f64; 2], device: [f64; 2]) -> ([f64; 2], Option<Plan>) {
+            use super::super::planner::plan;
+            let (g, f) = (self.cfg.g_eff(), 1.0 / DT_S);
+            let scale = self.cfg.devices.scale;
+            let home = self.cfg.scene.racket_start_m;
+            let p_r = [home[0] + scale * device[0], home[1] + scale * device[1]];
+            // The running sum, re-added from scratch each time the window starts over (as the estimator does).
+            self.history.push(z);
+            let n = self.history.len();
+            self.sum = if n % WINDOW == 0 {
+                self.history[n - WINDOW..]
+                    .iter()
+                    .fold([0.0; 2], |a, s| [a[0] + s[0], a[1] + s[1]])
+            } else {
+                let old = if n > WINDOW {
+                    self.history[n - 1 - WINDOW]
+                } else {
+                    [0.0; 2]
+                };
+                [self.sum[0] + z[0] - old[0], self.sum[1] + z[1] - old[1]]
+            };
+            let mut ball = None;
+            if n >= WINDOW {
+                let avg = [self.sum[0] / WINDOW as f64, self.sum[1] / WINDOW as f64];
+                if let Some(prev) = self.prev_avg.replace(avg) {
+                    let v_tilde = [f * (avg[0] - prev[0]), f * (avg[1] - prev[1])];
+                    let v_b = match self.v_bar {
+                        Some(vb) => [vb[0], vb[1] - g / f],
+                        None => v_tilde,
+                    };
+                    let k = [self.cfg.estimator.k_x, self.cfg.estimator.k_y];
+                    self.v_bar = Some([
+                        (1.0 - k[0]) * v_b[0] + k[0] * v_tilde[0],
+                        (1.0 - k[1]) * v_b[1] + k[1] * v_tilde[1],
+                    ]);
+                    let dt = 1.0 / f;
+                    let lag_p = (WINDOW / 2) as f64 * dt;
+                    let lag_v = lag_p + 0.5 * dt;
+                    let state = BallState {
+                        t_s: t - lag_p,
+                        p_m: [avg[0], avg[1] + 0.5 * g * 140.0 * dt * dt],
+                        v_m_per_s: [v_b[0], v_b[1] - g * (lag_v - lag_p)],
+                    }
+                    .at(t, g);
+                    ball = Some(state.at(t, g));
+                }
+            }
+            if self.plan.is_some_and(|p| t >= p.t_2) {
+                return (self.force(p_r, t), self.plan);
+            }
+            if let Some(ball) = ball {
+                let (t_0, p_0) = *self.start.get_or_insert((t, p_r));
+                let pp = PlannerParams::new(&self.cfg, self.target);
+                if let Some(p) = plan(&pp, &ball, t_0, p_0) {
+                    self.plan = Some(p);
+                }
+            }
+            (self.force(p_r, t), self.plan)
+        }
+
+        fn force(&self, p_r: [f64; 2], t: f64) -> [f64; 2] {
+            let Some(p) = self.plan else { return [0.0; 2] };
+            let p_i = p.racket_at(t);
+            let p_t = [
+                (1.0 - self.alpha) * p_r[0] + self.alpha * p_i[0],
+                (1.0 - self.alpha) * p_r[1] + self.alpha * p_i[1],
+            ];
+            let law = self.cfg.force;
+            let spline = |d: f64| {
+                let u = (d.abs() / law.d_sat_m).min(1.0);
+                (law.f_peak_n * (1.5 * u - 0.5 * u * u * u))
+                    .min(law.f_peak_n)
+                    .copysign(d)
+            };
+            [spline(p_t[0] - p_r[0]), spline(p_t[1] - p_r[1])]
+        }
+    }
+
+    #[test]
+    fn the_optimised_tick_matches_the_straightforward_reference_bit_for_bit() {
+        use crate::rng::{stream, Purpose};
+        use rand_distr::{Distribution, Normal};
+        let cfg = BallReturnConfig::default();
+        let g = cfg.g_eff();
+        let noise = Normal::new(0.0, cfg.camera.noise_m).unwrap();
+        for (trial, (fall_x, target, alpha)) in [
+            (0.45, [0.3, 1.2], 0.5),
+            (0.55, [0.7, 1.6], 1.0),
+            (0.55, [0.3, 1.6], 0.2),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let mut rng = stream(7, 0, trial as u64, Purpose::Camera);
+            let mut fast = Controller::new(&cfg, target, alpha).unwrap();
+            let mut slow = Reference {
+                cfg,
+                target,
+                alpha,
+                history: Vec::new(),
+                sum: [0.0; 2],
+                prev_avg: None,
+                v_bar: None,
+                start: None,
+                plan: None,
+            };
+            let ball0 = BallState {
+                t_s: 0.0,
+                p_m: [fall_x, 1.9],
+                v_m_per_s: [0.0; 2],
+            };
+            let mut planned = 0;
+            for n in 0..600 {
+                let t = n as f64 * DT_S;
+                let b = ball0.at(t, g).p_m;
+                let z = [b[0] + noise.sample(&mut rng), b[1] + noise.sample(&mut rng)];
+                // A stylus drifting about its home, so the force law sees a range of gaps.
+                let device = [
+                    0.004 * (n as f64 * 0.01).sin(),
+                    -0.003 * (n as f64 * 0.013).cos(),
+                ];
+                let cmd = fast.tick(&Measurement {
+                    t_s: t,
+                    ball_m: Some(z),
+                    device_m: device,
+                });
+                let (force, plan) = slow.tick(t, z, device);
+                assert_eq!(
+                    cmd.force_n.map(f64::to_bits),
+                    force.map(f64::to_bits),
+                    "tick {n}"
+                );
+                assert_eq!(cmd.plan, plan, "tick {n}");
+                planned += usize::from(plan.is_some());
+            }
+            assert!(planned > 400, "{planned} ticks with a plan");
         }
     }
 
