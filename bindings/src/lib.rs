@@ -3,10 +3,11 @@
 //!
 //! Each class wraps one Rust type: [`env::PyEnv`] an `AnyEnv`, [`vec_env::PyVecEnv`] a `VectorEnv` stepped on
 //! rayon, [`policy::PyPolicyFile`] a `PolicyFile`, [`policy::PyMlp`] an `Mlp`; [`rollout::py_rollouts`] runs
-//! `coach::rollout::rollouts`, [`sweep::py_sweep`] a whole `coach::sweep`, [`tune::py_tune`] a whole `coachgym tune`. The names Python shows (observation
+//! `coach::rollout::rollouts`, [`sweep::py_sweep`] a whole `coach::sweep`, [`tune::py_tune`] a whole `coachgym tune`, [`bench::py_bench`] one `coachgym bench` measurement. The names Python shows (observation
 //! fields, trial kinds, paper protocols) come from the Rust constants. Rust errors arrive as the exceptions of
 //! [`error`], never as a crash of the interpreter.
 
+pub mod bench;
 pub mod env;
 pub mod error;
 pub mod info;
@@ -68,6 +69,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<policy::PyPolicyFile>()?;
     m.add_class::<policy::PyMlp>()?;
     m.add_function(wrap_pyfunction!(rollout::py_rollouts, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::py_bench, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(tune::py_tune, m)?)?;
     m.add_function(wrap_pyfunction!(paper_protocol, m)?)?;

@@ -19,6 +19,7 @@ from coachgym._core import (
     PolicyFile,
     SolverError,
     __version__,
+    bench,
 )
 from coachgym._registration import ENVS, register_envs
 from coachgym.envs import BallReturnEnv, CoachEnv, TargetHittingEnv
@@ -49,6 +50,7 @@ __all__ = [
     "TargetHittingEnv",
     "TargetHittingVectorEnv",
     "__version__",
+    "bench",
     "mlp_actions",
     "mlp_policy",
     "rollouts",

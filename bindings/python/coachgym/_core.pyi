@@ -24,6 +24,7 @@ __all__ = [
     "SolverError",
     "VecEnv",
     "action_bounds",
+    "bench",
     "env_doc",
     "named_protocol",
     "paper_protocol",
@@ -193,6 +194,9 @@ def rollouts(
     threads: int = 0,
 ) -> dict[str, Any]:
     """Whole sessions of ``policy`` for learners ``(seed, first_learner + k)``, as NumPy arrays."""
+
+def bench(task: str, sessions: int = 32, threads: int = 1) -> dict[str, Any]:
+    """One ``coachgym bench`` measurement of ``task``: ``ticks``, ``seconds``, ``ticks_per_s``, ..."""
 
 def sweep(
     config: str | dict[str, Any] | None,
