@@ -115,7 +115,7 @@ impl Estimator {
     }
 
     /// [`Estimator::update`] returning the estimate by reference: the per-tick form.
-    #[inline]
+    #[inline(always)]
     pub fn update_ref(&mut self, t_s: f64, z: [f64; 2]) -> Option<&Estimate> {
         if !(t_s.is_finite() && z[0].is_finite() && z[1].is_finite()) {
             return self.last.as_ref();

@@ -88,6 +88,7 @@ impl Plan {
     }
 
     /// The ideal racket position p_r(t), m (PV Eqs. 12 and 14).
+    #[inline]
     pub fn racket_at(&self, t_s: f64) -> [f64; 2] {
         let p_bar = self.p_bar_m();
         match self.phase(t_s) {
@@ -124,6 +125,7 @@ impl Plan {
     }
 
     /// The ideal racket velocity v_r(t), m/s (PV Eq. 11 while hitting).
+    #[inline]
     pub fn velocity_at(&self, t_s: f64) -> [f64; 2] {
         match self.phase(t_s) {
             Phase::Reaching => {

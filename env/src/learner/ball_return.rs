@@ -193,6 +193,7 @@ impl LearnerOperator {
 }
 
 impl Operator for LearnerOperator {
+    #[inline]
     fn intent(&mut self, obs: &OperatorObs) -> Intent {
         let (t_0, p_0) = *self.start.get_or_insert((obs.t_s, obs.racket_m));
         let ball = BallState {
