@@ -20,6 +20,7 @@ from coachgym._core import (
     SolverError,
     __version__,
     bench,
+    paired,
 )
 from coachgym._registration import ENVS, register_envs
 from coachgym.envs import BallReturnEnv, CoachEnv, TargetHittingEnv
@@ -53,6 +54,7 @@ __all__ = [
     "bench",
     "mlp_actions",
     "mlp_policy",
+    "paired",
     "rollouts",
     "sweep",
     "tune",
