@@ -4,7 +4,7 @@ use super::{
     Action, ActionSpace, BallReturnEnv, BallReturnEnvConfig, Env, Observation, Protocol, Step,
     TargetHittingEnv, TargetHittingEnvConfig, Task,
 };
-use super::{Segment, TrialKind};
+use super::{Scene, Segment, TrialKind};
 use crate::learner::{Preset, TaskPopulation};
 use crate::{Error, Result};
 use serde::de::{DeserializeOwned, IntoDeserializer};
@@ -145,6 +145,23 @@ impl AnyEnv {
                 }
                 Ok(AnyEnv::TargetHitting(Box::new(TargetHittingEnv::new(c)?)))
             }
+        }
+    }
+
+    /// Starts or stops recording each trial's scene (see [`Scene`]). Default off; off, the trial costs
+    /// nothing more.
+    pub fn record_scenes(&mut self, on: bool) {
+        match self {
+            AnyEnv::BallReturn(e) => e.record_scenes(on),
+            AnyEnv::TargetHitting(e) => e.record_scenes(on),
+        }
+    }
+
+    /// What a frame shows now: the task's stage, the next trial, the last trial's path (while recording).
+    pub fn scene(&self) -> Scene {
+        match self {
+            AnyEnv::BallReturn(e) => e.scene(),
+            AnyEnv::TargetHitting(e) => e.scene(),
         }
     }
 

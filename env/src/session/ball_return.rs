@@ -2,6 +2,7 @@
 #![doc = include_str!("doc/ball_return.md")]
 
 use super::episode::{started, validate_common, Episode};
+use super::scene::{BallReturnRecorder, NextTrial, Scene, Stage};
 use super::{ball_return_info, BallReturnTrial};
 use super::{Action, ActionSpace, Env, Observation, Protocol, Step};
 use crate::ball_return::config::BallReturnConfig;
@@ -67,6 +68,8 @@ impl BallReturnEnvConfig {
 pub struct BallReturnEnv {
     config: BallReturnEnvConfig,
     episode: Option<Episode<FEATURES>>,
+    /// The scene recorder, while recording (`record_scenes`).
+    scenes: Option<Box<BallReturnRecorder>>,
 }
 
 impl BallReturnEnv {
@@ -76,7 +79,44 @@ impl BallReturnEnv {
         Ok(Self {
             config,
             episode: None,
+            scenes: None,
         })
+    }
+
+    /// Starts (`true`, allocating the trace of the longest trial once) or stops recording each trial's scene
+    /// for [`Self::scene`]. Default off.
+    pub fn record_scenes(&mut self, on: bool) {
+        let c = &self.config;
+        self.scenes = on.then(|| Box::new(BallReturnRecorder::new(&c.task, c.space.c_min)));
+    }
+
+    /// What a frame shows now: the PV scene, the next trial's target and release point, the last trial's path
+    /// (while recording).
+    pub fn scene(&self) -> Scene {
+        let task = &self.config.task;
+        let protocol = &self.config.protocol;
+        let next = self.episode.as_ref().and_then(|ep| {
+            let cond = condition(&task.scene, ep.trial);
+            protocol.kind(ep.trial).map(|kind| NextTrial {
+                trial: ep.trial,
+                kind,
+                target_m: cond.target_m,
+                release_m: cond.fall_m,
+            })
+        });
+        let s = &task.scene;
+        Scene {
+            stage: Stage::BallReturn {
+                targets_m: crate::ball_return::scene::targets_ccw(s),
+                release_m: [0, 1].map(|i| crate::ball_return::scene::fall_point(s, i)),
+                racket_start_m: s.racket_start_m,
+                racket_half_width_m: task.contact.racket_half_width_m,
+                force_peak_n: task.force.f_peak_n,
+            },
+            trials: protocol.len(),
+            next,
+            last: self.scenes.as_ref().and_then(|r| r.last),
+        }
     }
 
     /// The configuration.
@@ -97,6 +137,9 @@ impl BallReturnEnv {
     /// Replaces the episode in progress (a restored state, checked by `state.rs`).
     pub(super) fn set_episode(&mut self, episode: Option<Episode<FEATURES>>) {
         self.episode = episode;
+        if let Some(r) = &mut self.scenes {
+            r.last = None;
+        }
     }
 }
 
@@ -124,6 +167,9 @@ impl Env for BallReturnEnv {
             c.miss_error_m,
         );
         self.episode = Some(episode);
+        if let Some(r) = &mut self.scenes {
+            r.last = None;
+        }
         episode.observation()
     }
 
@@ -154,7 +200,7 @@ impl Env for BallReturnEnv {
             &setup,
             &mut operator,
             &mut ep.stream(Purpose::Camera),
-            &mut [],
+            self.scenes.as_mut().map_or(&mut [], |r| r.trace()),
         )?;
         let felt = sensed(&out, cond.target_m, &operator);
         let error = out.error_m();
@@ -182,6 +228,9 @@ impl Env for BallReturnEnv {
             },
             cfg.error_ref_m,
         );
+        if let Some(r) = &mut self.scenes {
+            r.finish(&task, cond.target_m, &out, &info);
+        }
         Ok(ep.finish(&cfg.protocol, info))
     }
 }

@@ -14,6 +14,7 @@ mod observation;
 mod policy;
 mod protocol;
 mod reward;
+mod scene;
 mod state;
 mod target_hitting;
 mod trial_info;
@@ -31,6 +32,7 @@ pub use observation::{
 pub use policy::{Context, Policy};
 pub use protocol::{Protocol, Segment, TrialKind, MAX_TRIALS};
 pub use reward::Reward;
+pub use scene::{NextTrial, Scene, SceneSample, Stage, TrialScene, FLIGHT_SAMPLES, SCENE_SAMPLES};
 pub use state::{STATE_FORMAT, STATE_VERSION};
 pub use target_hitting::{TargetHittingEnv, TargetHittingEnvConfig};
 pub use trial_info::{

@@ -2,6 +2,7 @@
 #![doc = include_str!("doc/target_hitting.md")]
 
 use super::episode::{started, validate_common, Episode};
+use super::scene::{NextTrial, Scene, Stage, TargetHittingRecorder};
 use super::{target_hitting_info, TargetHittingTrial, TARGET_HITTING_SKILL_REF};
 use super::{Action, ActionSpace, Env, Observation, Protocol, Step};
 use crate::learner::target_hitting::{
@@ -81,6 +82,8 @@ pub struct TargetHittingEnv {
     primitive_v: Vec<f64>,
     velocity: Vec<f64>,
     episode: Option<Episode<FEATURES>>,
+    /// The scene recorder, while recording (`record_scenes`).
+    scenes: Option<Box<TargetHittingRecorder>>,
 }
 
 impl TargetHittingEnv {
@@ -103,7 +106,43 @@ impl TargetHittingEnv {
             primitive_v,
             velocity: vec![0.0; samples],
             episode: None,
+            scenes: None,
         })
+    }
+
+    /// Starts or stops recording each trial's scene for [`Self::scene`]. Default off.
+    pub fn record_scenes(&mut self, on: bool) {
+        self.scenes = on.then(Box::default);
+    }
+
+    /// What a frame shows now: the VT court, the next trial, the last trial's path (while recording).
+    pub fn scene(&self) -> Scene {
+        let t = &self.config.task;
+        let protocol = &self.config.protocol;
+        let next = self.episode.as_ref().and_then(|ep| {
+            protocol.kind(ep.trial).map(|kind| NextTrial {
+                trial: ep.trial,
+                kind,
+                target_m: t.target_m,
+                release_m: t.ball_start_m,
+            })
+        });
+        let d = self.config.desired;
+        Scene {
+            stage: Stage::TargetHitting {
+                pivot_m: t.pivot_m,
+                racket_length_m: t.racket_length_m,
+                target_m: t.target_m,
+                ground_y_m: t.ground_y_m,
+                ball_start_m: t.ball_start_m,
+                ball_radius_m: t.r_b_m,
+                theta_per_x: crate::target_hitting::THETA_PER_X,
+                desired: [d.theta_rad, d.v_m_per_s],
+            },
+            trials: protocol.len(),
+            next,
+            last: self.scenes.as_ref().and_then(|r| r.last),
+        }
     }
 
     /// The configuration.
@@ -129,6 +168,9 @@ impl TargetHittingEnv {
     /// Replaces the episode in progress (a restored state, checked by `state.rs`).
     pub(super) fn set_episode(&mut self, episode: Option<Episode<FEATURES>>) {
         self.episode = episode;
+        if let Some(r) = &mut self.scenes {
+            r.last = None;
+        }
     }
 }
 
@@ -155,6 +197,9 @@ impl Env for TargetHittingEnv {
             c.miss_error_m,
         );
         self.episode = Some(episode);
+        if let Some(r) = &mut self.scenes {
+            r.last = None;
+        }
         episode.observation()
     }
 
@@ -221,6 +266,10 @@ impl Env for TargetHittingEnv {
             max_force_n: f64::NAN,
             ticks: result.samples,
         });
+        if let Some(r) = &mut self.scenes {
+            let teaching = teaching.map(|t| (t.reference, t.gains));
+            r.finish(&cfg.task, c, teaching, v, &result, &info)?;
+        }
         Ok(ep.finish(&cfg.protocol, info))
     }
 }
