@@ -4,7 +4,8 @@ use crate::error::guard;
 use crate::{info, options};
 use coachgym_env::session::{AnyEnv, EnvOptions};
 use coachgym_env::session::{Env as _, Observation, ObservationBuilder};
-use numpy::{PyArray1, PyArray2};
+use coachgym_render::SessionLog;
+use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -19,24 +20,30 @@ pub fn obs_array<'py>(py: Python<'py>, obs: &Observation) -> Bound<'py, PyArray1
 pub struct PyEnv {
     env: AnyEnv,
     options: EnvOptions,
+    /// The session so far for `render`, when made with `render=True`.
+    log: Option<SessionLog>,
 }
 
 #[pymethods]
 impl PyEnv {
     /// `Env(task, preset="novice", protocol=None, population=None)`: `task` is `"ball-return"` or
     /// `"target-hitting"`, `protocol` a list of `(kind, trials)` with kind `"unassisted"`, `"coached"` or
-    /// `"test"` (default the task's paper's), `population` a population file's path or JSON text.
+    /// `"test"` (default the task's paper's), `population` a population file's path or JSON text; `render`
+    /// records each trial's scene for `render()` (default off).
     #[new]
-    #[pyo3(signature = (task, preset = "novice", protocol = None, population = None))]
+    #[pyo3(signature = (task, preset = "novice", protocol = None, population = None, render = false))]
     fn new(
         task: &str,
         preset: &str,
         protocol: Option<Vec<(String, usize)>>,
         population: Option<&str>,
+        render: bool,
     ) -> PyResult<Self> {
         let options = options::env_options(task, preset, protocol.as_deref(), population)?;
-        let env = options::build(&options)?;
-        Ok(Self { env, options })
+        let mut env = options::build(&options)?;
+        env.record_scenes(render);
+        let log = render.then(|| SessionLog::new(env.protocol(), env.action_space()));
+        Ok(Self { env, options, log })
     }
 
     /// The task's name.
@@ -93,6 +100,9 @@ impl PyEnv {
         learner: u64,
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
         let obs = guard(|| Ok(self.env.reset_learner(seed, learner)))?;
+        if let Some(log) = &mut self.log {
+            log.reset();
+        }
         Ok(obs_array(py, &obs))
     }
 
@@ -119,6 +129,9 @@ impl PyEnv {
             let action = env.action_space().action([a0, a1], options::scale(unit))?;
             Ok(env.step(action)?)
         })?;
+        if let Some(log) = &mut self.log {
+            log.record(&step.info);
+        }
         Ok((
             obs_array(py, &step.observation),
             step.reward,
@@ -133,6 +146,40 @@ impl PyEnv {
     fn observation_bounds(py: Python<'_>) -> (Bound<'_, PyArray1<f32>>, Bound<'_, PyArray1<f32>>) {
         let (lo, hi) = ObservationBuilder::bounds();
         (obs_array(py, &lo), obs_array(py, &hi))
+    }
+
+    /// The frame now, uint8 `(HEIGHT, WIDTH, 3)` (`coachgym_render::draw`): the task's scene, labels and the
+    /// session's progress. An `InvalidArgumentError` if the env was made without `render=True`.
+    fn render<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray3<u8>>> {
+        use numpy::PyArrayMethods;
+        let pixels = guard(|| {
+            let log = self
+                .log
+                .as_ref()
+                .ok_or_else(|| coachgym_env::Error::Invalid {
+                    name: "render",
+                    reason: "this Env was made with render=False".into(),
+                })?;
+            Ok(coachgym_render::draw(&self.env.scene(), log)?)
+        })?;
+        let (h, w) = (coachgym_render::HEIGHT, coachgym_render::WIDTH);
+        PyArray1::from_vec(py, pixels).reshape([h, w, 3])
+    }
+
+    /// The session log `render()` draws the progress from, as JSON text (`None` without `render=True`).
+    fn save_render_state(&self) -> PyResult<Option<String>> {
+        let text = self.log.as_ref().map(serde_json::to_string).transpose();
+        Ok(text.map_err(|e| crate::error::Error::invalid(format!("render_state: {e}")))?)
+    }
+
+    /// Restores a log saved by `save_render_state` (ignored without `render=True`). The last trial's path is
+    /// not saved: the next frame shows the scene without it until the next trial.
+    fn restore_render_state(&mut self, state: &str) -> PyResult<()> {
+        if let Some(log) = &mut self.log {
+            *log = serde_json::from_str(state)
+                .map_err(|e| crate::error::Error::invalid(format!("render_state: {e}")))?;
+        }
+        Ok(())
     }
 
     fn __repr__(&self) -> String {

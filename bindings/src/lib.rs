@@ -84,6 +84,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         PyTuple::new(py, TrialKind::ALL.map(TrialKind::name))?,
     )?;
     m.add("PROTOCOL_NAMES", PyTuple::new(py, Protocol::NAMES)?)?;
+    m.add(
+        "FRAME_SHAPE",
+        (coachgym_render::HEIGHT, coachgym_render::WIDTH, 3usize),
+    )?;
     m.add("POLICY_FORMAT", coachgym_baselines::FORMAT)?;
     m.add("POLICY_VERSION", coachgym_baselines::VERSION)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -32,6 +32,19 @@ fn target_hitting_steps_allocate_nothing() {
 }
 
 #[test]
+fn steps_recording_scenes_allocate_nothing_either() {
+    // The scene recorder's buffers are allocated once, when recording starts.
+    let mut br = BallReturnEnv::new(BallReturnEnvConfig::default()).unwrap();
+    br.record_scenes(true);
+    steps_allocate_nothing(&mut br);
+    assert!(br.scene().last.is_some());
+    let mut th = TargetHittingEnv::new(TargetHittingEnvConfig::default()).unwrap();
+    th.record_scenes(true);
+    steps_allocate_nothing(&mut th);
+    assert!(th.scene().last.is_some());
+}
+
+#[test]
 fn the_counter_counts() {
     assert!(allocations_in(|| std::hint::black_box(vec![1u8; 16])).0 > 0);
 }

@@ -39,6 +39,7 @@ OBS_DOC: Final[str]
 INFO_DOC: Final[str]
 TRIAL_KINDS: Final[tuple[str, ...]]
 PROTOCOL_NAMES: Final[tuple[str, ...]]
+FRAME_SHAPE: Final[tuple[int, int, int]]
 POLICY_FORMAT: Final[str]
 POLICY_VERSION: Final[int]
 __version__: Final[str]
@@ -78,6 +79,7 @@ class Env:
         preset: str = "novice",
         protocol: _Segments | None = None,
         population: str | None = None,
+        render: bool = False,
     ) -> Self: ...
     @property
     def task(self) -> str: ...
@@ -99,6 +101,12 @@ class Env:
         self, a0: float, a1: float, unit: bool = False
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """Runs one trial with ``(alpha, c)`` (or a ``[-1, 1]^2`` action with ``unit=True``)."""
+    def render(self) -> npt.NDArray[np.uint8]:
+        """The frame now, uint8 ``FRAME_SHAPE`` (needs ``render=True``)."""
+    def save_render_state(self) -> str | None:
+        """The session log the frame's progress strip shows, as JSON text (``None`` without ``render=True``)."""
+    def restore_render_state(self, state: str) -> None:
+        """Restores a log saved by ``save_render_state``."""
     @staticmethod
     def observation_bounds() -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]: ...
 

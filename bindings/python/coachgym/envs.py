@@ -25,14 +25,18 @@ from coachgym._spaces import (
     protocol_arg,
 )
 from coachgym._state import rng_from, rng_state
-from coachgym.render import TrialMark, draw, mark
+from coachgym.render import Window, check_human
 
 
 class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
     """A coaching session of ``task`` as a gymnasium environment.
 
     Args:
-        render_mode: ``None`` or ``"rgb_array"`` (see :mod:`coachgym.render`).
+        render_mode: ``None`` (default), ``"rgb_array"`` (``render()`` returns the frame, uint8 ``(400, 600, 3)``:
+            the task's scene with ball, racket or handle, target and guidance force, labelled ``alpha``, ``c``,
+            error, score and force, and the session's progress; see :mod:`coachgym.render`) or ``"human"`` (the
+            same frame in a pygame window after every ``reset`` and ``step``, at ``metadata["render_fps"]``;
+            needs pygame and a display).
         preset: learner population, ``"novice"`` (default) or ``"skilled"``.
         protocol: the session; default the task's paper protocol (see :func:`coachgym._spaces.protocol_arg`).
             The episode is the protocol: it ends with ``terminated=True`` after its last trial, whatever
@@ -46,7 +50,7 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
     reward, starting state, episode end, info keys and version history.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["rgb_array"], "render_fps": 4}
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 4}
     task: ClassVar[str]
 
     def __init__(
@@ -61,14 +65,24 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
             raise _core.InvalidArgumentError(
                 f"render_mode: {render_mode!r} is not one of {self.metadata['render_modes']}"
             )
+        if render_mode == "human":
+            check_human()
         self.render_mode = render_mode
-        self._core = _core.Env(self.task, preset, protocol_arg(protocol), population_arg(population))
+        self._core = _core.Env(
+            self.task,
+            preset,
+            protocol_arg(protocol),
+            population_arg(population),
+            render=render_mode is not None,
+        )
+        self._window: Window | None = None
+        if render_mode == "human":
+            self._window = Window(f"coachgym {self.task}", self.metadata["render_fps"])
         self._unit = bool(unit_actions)
         self.observation_space = observation_space()
         self.action_space = action_space(self._core.c_range, self._unit)
         self._seed: int | None = None
         self._learner = 0
-        self._history: list[TrialMark] = []
         self._init_kwargs = {
             "render_mode": render_mode,
             "preset": preset,
@@ -106,8 +120,9 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
             self._learner += 1
         if "learner" in options:
             self._learner = check_seed("options['learner']", options["learner"])
-        self._history = []
         obs = self._core.reset(self._seed, self._learner)
+        if self.render_mode == "human":
+            self.render()
         return obs, {}
 
     def step(
@@ -123,13 +138,13 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
         if a.shape != (2,):
             raise _core.InvalidArgumentError(f"action: expected shape (2,), got {a.shape}")
         obs, reward, terminated, truncated, info = self._core.step(float(a[0]), float(a[1]), self._unit)
-        if self.render_mode is not None:
-            self._history.append(mark(obs, info))
+        if self.render_mode == "human":
+            self.render()
         return obs, reward, terminated, truncated, info
 
     def get_state(self) -> dict[str, Any]:
         """Everything needed to continue this session: the Rust episode (learner, trial, observation and
-        reward bookkeeping, as JSON text), the learner key, the seeding RNG and the render history.
+        reward bookkeeping, as JSON text), the learner key, the seeding RNG and the rendered session's log.
         ``set_state`` on an env made with the same arguments continues it bit for bit (through
         ``gymnasium.make``: ``reset()`` it first, as its order-enforcing wrapper asks). ``pickle`` and
         ``copy.deepcopy`` use the same state."""
@@ -139,7 +154,7 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
             "learner": self._learner,
             "np_random": rng_state(self._np_random),
             "np_random_seed": self._np_random_seed,
-            "history": list(self._history),
+            "render": self._core.save_render_state(),
         }
 
     def set_state(self, state: dict[str, Any]) -> None:
@@ -149,7 +164,8 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
         self._seed, self._learner = state["seed"], state["learner"]
         self._np_random = rng_from(state["np_random"])
         self._np_random_seed = state["np_random_seed"]
-        self._history = list(state["history"])
+        if state.get("render") is not None:
+            self._core.restore_render_state(state["render"])
 
     def __getstate__(self) -> dict[str, Any]:
         return {"init": self._init_kwargs, "state": self.get_state()}
@@ -159,10 +175,21 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
         self.set_state(saved["state"])
 
     def render(self) -> np.ndarray | None:
-        """The session so far as a uint8 ``(240, 400, 3)`` picture (``render_mode="rgb_array"``)."""
-        if self.render_mode != "rgb_array":
+        """The frame now, drawn in Rust: uint8 ``(400, 600, 3)`` for ``render_mode="rgb_array"``; shown in the
+        window (returning ``None``) for ``"human"``; ``None`` without a render mode."""
+        if self.render_mode is None:
             return None
-        return draw(self._history)
+        frame = self._core.render()
+        if self._window is not None:
+            self._window.show(frame)
+            return None
+        return frame
+
+    def close(self) -> None:
+        """Closes the window of ``render_mode="human"``, if open."""
+        if self._window is not None:
+            self._window.close()
+        super().close()
 
 
 def _indent(text: str) -> str:

@@ -1,123 +1,77 @@
-"""``rgb_array`` pictures of a session, drawn with NumPy from what the environment returns.
+"""Showing a session's frames: the frame is drawn in Rust (``coachgym_render::draw``, through ``_core.Env.render``);
+this module only puts it in a pygame window for ``render_mode="human"``.
 
-The Rust environments do not expose the ball's or the racket's trajectory to the bindings, so the picture
-shows what the observation and info give for each trial: the last trial's skill error against the target
-(ball return: apex minus target; target hitting: ``(theta* - Theta_d, v* - V_d)``), squashed as in the
-observation (``tanh(e / ref)``), with the session's earlier trials fading behind it; and, on the right, bars
-for the last ``alpha``, ``c``, score and session progress over a strip of every trial so far (kind and score).
+The frame (uint8 ``FRAME_SHAPE`` = ``(400, 600, 3)``) shows the task's scene — ball return (PV paper): the ball's
+path from release to its apex, the racket's path and face, the four apex targets with the trial's highlighted, the
+guidance force on the stylus as arrows; target hitting (VT paper): the court, wall and target, the racket about
+its pivot at contact, the ball's path and the handle on its rail with the teaching force — beside labels (task,
+trial ``k / N`` and kind, ``alpha`` and ``c`` with gauges, error in m, score, peak guidance force in N, the next
+trial, a legend) and over a strip of the whole session (each trial's kind, each done trial's score). Before the
+first trial it shows the stage and the next trial's target.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import os
+import sys
+from typing import Any
 
 import numpy as np
+from gymnasium.error import DependencyNotInstalled
 
-from coachgym._spaces import OBS_INDEX, TRIAL_KINDS
+from coachgym import _core
 
-HEIGHT, WIDTH = 240, 400
-_BG = (250, 250, 250)
-_GRID = (210, 210, 210)
-_TARGET = (40, 120, 40)
-_HIT = (30, 90, 200)
-_MISS = (210, 40, 40)
-_ALPHA = (240, 160, 30)
-#: The colour of each trial kind, in the Rust ``TrialKind::ALL`` order (unassisted, coached, test).
-_KIND = dict(zip(TRIAL_KINDS, [(150, 150, 150), _ALPHA, (120, 60, 170)], strict=True))
+FRAME_SHAPE: tuple[int, int, int] = _core.FRAME_SHAPE
 
 
-@dataclass(frozen=True)
-class TrialMark:
-    """What the picture shows of one trial."""
-
-    kind: str
-    hit: bool
-    score: float
-    error_xy: tuple[float, float]  # squashed signed skill errors, in [-1, 1]
-    alpha: float
-    c_norm: float  # c as (c - c_min) / (c_max - c_min)
-    progress: float
-
-
-def mark(obs: np.ndarray, info: dict) -> TrialMark:
-    """A trial's mark from the observation after it (read by the Rust field names) and its info."""
-
-    def field(name: str) -> float:
-        return float(obs[OBS_INDEX[name]])
-
-    return TrialMark(
-        kind=str(info["kind"]),
-        hit=bool(info["hit"]),
-        score=float(info["score"]),
-        error_xy=(field("last_skill_error_0"), field("last_skill_error_1")),
-        alpha=field("last_alpha"),
-        c_norm=field("last_c"),
-        progress=field("progress"),
-    )
+def check_human() -> None:
+    """Raises a one-line error if ``render_mode="human"`` cannot open a window here: pygame missing
+    (``DependencyNotInstalled``) or, on Linux, no display (``InvalidArgumentError``)."""
+    try:
+        import pygame  # noqa: F401
+    except ImportError as e:
+        raise DependencyNotInstalled(
+            'render_mode="human" needs pygame: pip install pygame (or use render_mode="rgb_array")'
+        ) from e
+    headless = os.environ.get("SDL_VIDEODRIVER") in ("dummy", "offscreen")
+    has_display = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    if sys.platform.startswith("linux") and not (has_display or headless):
+        raise _core.InvalidArgumentError(
+            'render_mode: "human" needs a display (DISPLAY and WAYLAND_DISPLAY are unset); '
+            'use render_mode="rgb_array"'
+        )
 
 
-def _disk(img: np.ndarray, cy: float, cx: float, r: float, color, ring: float = 0.0) -> None:
-    y0, y1 = max(int(cy - r - 1), 0), min(int(cy + r + 2), img.shape[0])
-    x0, x1 = max(int(cx - r - 1), 0), min(int(cx + r + 2), img.shape[1])
-    if y0 >= y1 or x0 >= x1:
-        return
-    yy, xx = np.mgrid[y0:y1, x0:x1]
-    d = np.hypot(yy - cy, xx - cx)
-    sel = (d <= r) & (d >= r - ring) if ring > 0 else d <= r
-    img[y0:y1, x0:x1][sel] = color
+class Window:
+    """A pygame window showing frames at ``fps`` frames per second (opened at the first frame)."""
 
+    def __init__(self, title: str, fps: float) -> None:
+        self._title = title
+        self._fps = fps
+        self._screen: Any = None
+        self._clock: Any = None
 
-def _blend(color, a: float):
-    return tuple(int(round(a * c + (1 - a) * b)) for c, b in zip(color, _BG, strict=True))
+    def show(self, frame: np.ndarray) -> None:
+        """Shows ``frame`` (uint8 ``(H, W, 3)``), waiting to hold the frame rate."""
+        import pygame
 
+        if self._screen is None:
+            pygame.init()
+            pygame.display.init()
+            pygame.display.set_caption(self._title)
+            self._screen = pygame.display.set_mode((frame.shape[1], frame.shape[0]))
+            self._clock = pygame.time.Clock()
+        surface = pygame.surfarray.make_surface(np.transpose(frame, (1, 0, 2)))
+        self._screen.blit(surface, (0, 0))
+        pygame.event.pump()
+        self._clock.tick(self._fps)
+        pygame.display.flip()
 
-def draw(history: list[TrialMark]) -> np.ndarray:
-    """The picture, uint8 ``(HEIGHT, WIDTH, 3)``; blank axes before the first trial."""
-    img = np.empty((HEIGHT, WIDTH, 3), dtype=np.uint8)
-    img[:] = _BG
-    # Left panel: skill-error plane, target at the centre, +-1 (squashed) at the edges.
-    size = HEIGHT - 20
-    oy, ox = 10, 10
-    cy, cx = oy + size / 2, ox + size / 2
-    img[oy : oy + size, int(cx)] = _GRID
-    img[int(cy), ox : ox + size] = _GRID
-    img[oy, ox : ox + size] = _GRID
-    img[oy + size - 1, ox : ox + size] = _GRID
-    img[oy : oy + size, ox] = _GRID
-    img[oy : oy + size, ox + size - 1] = _GRID
-    for r in (0.25, 0.5, 0.75):
-        _disk(img, cy, cx, r * size / 2, _GRID, ring=1.0)
-    _disk(img, cy, cx, 6, _TARGET)
-    recent = history[-20:]
-    for age, m in enumerate(reversed(recent)):
-        fade = 1.0 if age == 0 else max(0.15, 0.6 * (1 - age / len(recent)))
-        px = cx + m.error_xy[0] * (size / 2 - 4)
-        py = cy - m.error_xy[1] * (size / 2 - 4)
-        color = _blend(_HIT if m.hit else _MISS, fade)
-        _disk(img, py, px, 7 if age == 0 else 4, color)
-    # Right panel: bars for the last trial, then the session strip.
-    x0 = ox + size + 20
-    width = WIDTH - x0 - 10
-    if history:
-        last = history[-1]
-        for row, (value, color) in enumerate(
-            [
-                (last.alpha, _ALPHA),
-                (last.c_norm, (60, 160, 160)),
-                (last.score, _HIT if last.hit else _MISS),
-                (last.progress, (90, 90, 90)),
-            ]
-        ):
-            y = oy + 10 + row * 28
-            img[y : y + 16, x0 : x0 + width] = _GRID
-            filled = int(round(np.clip(value, 0.0, 1.0) * width))
-            img[y : y + 16, x0 : x0 + filled] = color
-        strip_y = oy + 130
-        n = len(history)
-        cols = np.minimum((np.arange(width) * n) // max(width, 1), n - 1)
-        for j, t in enumerate(cols):
-            m = history[t]
-            img[strip_y : strip_y + 12, x0 + j] = _KIND.get(m.kind, _GRID)
-            h = int(round(np.clip(m.score, 0.0, 1.0) * 70))
-            img[strip_y + 90 - h : strip_y + 90, x0 + j] = _HIT if m.hit else _MISS
-    return img
+    def close(self) -> None:
+        """Closes the window, if open."""
+        if self._screen is not None:
+            import pygame
+
+            pygame.display.quit()
+            pygame.quit()
+            self._screen = None
