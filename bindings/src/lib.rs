@@ -73,6 +73,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rollout::py_rollouts, m)?)?;
     m.add_function(wrap_pyfunction!(bench::py_bench, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::py_sweep_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::py_sweep_append, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::py_sweep_done, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::py_sweep_summary, m)?)?;
     m.add_function(wrap_pyfunction!(tune::py_tune, m)?)?;
     m.add_function(wrap_pyfunction!(stats::py_paired, m)?)?;
     m.add_function(wrap_pyfunction!(paper_protocol, m)?)?;
@@ -89,6 +93,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         PyTuple::new(py, TrialKind::ALL.map(TrialKind::name))?,
     )?;
     m.add("PROTOCOL_NAMES", PyTuple::new(py, Protocol::NAMES)?)?;
+    m.add(
+        "FRAME_SHAPE",
+        (coachgym_render::HEIGHT, coachgym_render::WIDTH, 3usize),
+    )?;
     m.add("POLICY_FORMAT", coachgym_baselines::FORMAT)?;
     m.add("POLICY_VERSION", coachgym_baselines::VERSION)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -31,6 +31,10 @@ __all__ = [
     "paper_protocol",
     "rollouts",
     "sweep",
+    "sweep_append",
+    "sweep_chunk",
+    "sweep_done",
+    "sweep_summary",
     "tune",
     "__version__",
 ]
@@ -41,6 +45,7 @@ OBS_DOC: Final[str]
 INFO_DOC: Final[str]
 TRIAL_KINDS: Final[tuple[str, ...]]
 PROTOCOL_NAMES: Final[tuple[str, ...]]
+FRAME_SHAPE: Final[tuple[int, int, int]]
 POLICY_FORMAT: Final[str]
 POLICY_VERSION: Final[int]
 __version__: Final[str]
@@ -80,6 +85,7 @@ class Env:
         preset: str = "novice",
         protocol: _Segments | None = None,
         population: str | None = None,
+        render: bool = False,
     ) -> Self: ...
     @property
     def task(self) -> str: ...
@@ -101,6 +107,12 @@ class Env:
         self, a0: float, a1: float, unit: bool = False
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """Runs one trial with ``(alpha, c)`` (or a ``[-1, 1]^2`` action with ``unit=True``)."""
+    def render(self) -> npt.NDArray[np.uint8]:
+        """The frame now, uint8 ``FRAME_SHAPE`` (needs ``render=True``)."""
+    def save_render_state(self) -> str | None:
+        """The session log the frame's progress strip shows, as JSON text (``None`` without ``render=True``)."""
+    def restore_render_state(self, state: str) -> None:
+        """Restores a log saved by ``save_render_state``."""
     @staticmethod
     def observation_bounds() -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]: ...
 
@@ -204,8 +216,26 @@ def sweep(
     out: str | PathLike[str],
     threads: int = 0,
     resume: bool = False,
+    arrays: bool = True,
 ) -> dict[str, Any]:
-    """A whole sweep (``coach::sweep``): ``{"summary": ..., "schedules": [...], "out": ...}``."""
+    """A whole sweep (``coach::sweep``): ``{"summary": ..., "schedules": [...], "out": ..., "dataset": ...}``."""
+
+def sweep_chunk(
+    config: str | dict[str, Any] | None,
+    schedule: int,
+    chunk: int,
+    threads: int = 0,
+) -> bytes:
+    """One chunk of a sweep, computed: the bytes of its Parquet file."""
+
+def sweep_append(config: str | dict[str, Any] | None, out: str | PathLike[str], data: bytes) -> bool:
+    """Saves a chunk file's bytes into the dataset of ``out``; ``False`` if it was there already."""
+
+def sweep_done(config: str | dict[str, Any] | None, out: str | PathLike[str]) -> list[tuple[int, int]]:
+    """The ``(schedule, chunk)`` ids saved whole in ``out``, sorted."""
+
+def sweep_summary(config: str | dict[str, Any] | None, out: str | PathLike[str]) -> dict[str, Any]:
+    """The summary of the finished sweep in ``out``."""
 
 def tune(
     config: str | dict[str, Any] | None,
