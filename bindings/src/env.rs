@@ -23,18 +23,24 @@ pub struct PyEnv {
 
 #[pymethods]
 impl PyEnv {
-    /// `Env(task, preset="novice", protocol=None, population=None)`: `task` is `"ball-return"` or
-    /// `"target-hitting"`, `protocol` a list of `(kind, trials)` with kind `"unassisted"`, `"coached"` or
-    /// `"test"` (default the task's paper's), `population` a population file's path or JSON text.
+    /// `Env(task, preset="novice", protocol=None, population=None, reward="retention", assist_cost=0.0)`:
+    /// `task` is `"ball-return"` or `"target-hitting"`, `protocol` a list of `(kind, trials)` with kind
+    /// `"unassisted"`, `"coached"` or `"test"` (default the task's paper's), `population` a population file's
+    /// path or JSON text, `reward` `"retention"` or `"progress"`, `assist_cost` the cost per unit of `alpha`
+    /// on coached trials (>= 0).
     #[new]
-    #[pyo3(signature = (task, preset = "novice", protocol = None, population = None))]
+    #[pyo3(signature = (task, preset = "novice", protocol = None, population = None, reward = "retention",
+                        assist_cost = 0.0))]
     fn new(
         task: &str,
         preset: &str,
         protocol: Option<Vec<(String, usize)>>,
         population: Option<&str>,
+        reward: &str,
+        assist_cost: f64,
     ) -> PyResult<Self> {
-        let options = options::env_options(task, preset, protocol.as_deref(), population)?;
+        let mut options = options::env_options(task, preset, protocol.as_deref(), population)?;
+        options.reward = options::reward(reward, assist_cost)?;
         let env = options::build(&options)?;
         Ok(Self { env, options })
     }
@@ -59,6 +65,18 @@ impl PyEnv {
     fn c_range(&self) -> (f64, f64) {
         let s = self.env.action_space();
         (s.c_min, s.c_max)
+    }
+
+    /// The reward's mode (`"retention"` or `"progress"`).
+    #[getter]
+    fn reward(&self) -> &'static str {
+        self.options.reward.mode.name()
+    }
+
+    /// The reward's cost per unit of `alpha` on coached trials.
+    #[getter]
+    fn assist_cost(&self) -> f64 {
+        self.options.reward.assist_cost
     }
 
     /// The protocol as `(kind, trials)` pairs.
@@ -124,7 +142,7 @@ impl PyEnv {
             step.reward,
             step.terminated,
             step.truncated,
-            info::dict(py, &step.info)?,
+            info::dict(py, &step)?,
         ))
     }
 

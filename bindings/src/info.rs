@@ -1,19 +1,20 @@
 //! Trial infos as Python dicts, one per trial or stacked per vector env as gymnasium stacks them.
 //!
-//! The keys are Rust's `TrialInfo::fields`, present only where defined (no NaN). Stacked infos follow
+//! The keys are Rust's `Step::fields` (the trial's `TrialInfo::fields`, then the reward's terms), present only
+//! where defined (no NaN). Stacked infos follow
 //! `gymnasium.vector.VectorEnv._add_info`: an `int` key becomes an `int64` array, `float` a `float64` array,
 //! `bool` a `bool` array, `str` an object array, a `(2,)` array a `(n, 2)` array, each with a boolean mask
 //! `_key`, zeros (or `None`) where the mask is false.
 
-use coachgym_env::session::{InfoValue as Value, TrialInfo};
+use coachgym_env::session::{InfoValue as Value, Step};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 /// One trial's info as a dict of Python scalars (and `(2,)` arrays).
-pub fn dict<'py>(py: Python<'py>, info: &TrialInfo) -> PyResult<Bound<'py, PyDict>> {
+pub fn dict<'py>(py: Python<'py>, step: &Step) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    for (key, value) in info.fields() {
+    for (key, value) in step.fields() {
         match value {
             Value::Int(v) => d.set_item(key, v)?,
             Value::Float(v) => d.set_item(key, v)?,
@@ -52,7 +53,7 @@ impl Column {
             (Column::Bool(c), Value::Bool(v)) => c[i] = v,
             (Column::Str(c), Value::Str(v)) => c[i] = Some(v),
             (Column::Pair(c), Value::Pair(v)) => c[2 * i..2 * i + 2].copy_from_slice(&v),
-            // Every key has one type (see `TrialInfo::fields`).
+            // Every key has one type (see `Step::fields`).
             _ => unreachable!("info key changed type"),
         }
     }
@@ -91,11 +92,7 @@ impl Column {
 
 /// Adds the infos of sub-environments (`None` where a sub-environment has no info this step) to `d`, stacked
 /// with their masks. Adds nothing when no sub-environment has an info.
-pub fn stack_into(
-    py: Python<'_>,
-    d: &Bound<'_, PyDict>,
-    infos: &[Option<&TrialInfo>],
-) -> PyResult<()> {
+pub fn stack_into(py: Python<'_>, d: &Bound<'_, PyDict>, infos: &[Option<&Step>]) -> PyResult<()> {
     let n = infos.len();
     let mut columns: Vec<(&'static str, Column, Vec<bool>)> = Vec::new();
     for (i, info) in infos.iter().enumerate() {

@@ -2,6 +2,7 @@
 
 use crate::error::Error;
 use coachgym_env::session::{parse_name, ActionScale, AnyEnv, EnvOptions, Protocol, Task};
+use coachgym_env::session::{RewardMode, RewardOptions};
 
 /// The task `name` (`"ball-return"` or `"target-hitting"`).
 pub fn task(name: &str) -> Result<Task, Error> {
@@ -21,6 +22,16 @@ pub fn env_options(
         o.population = Some(coachgym_coach::population::from_arg(p, o.task)?);
     }
     Ok(o)
+}
+
+/// The reward options from Python's `reward` (a mode's name) and `assist_cost`, validated.
+pub fn reward(mode: &str, assist_cost: f64) -> Result<RewardOptions, Error> {
+    let options = RewardOptions {
+        mode: parse_name::<RewardMode>("reward", mode)?,
+        assist_cost,
+    };
+    options.validate()?;
+    Ok(options)
 }
 
 /// Builds the environment `options` describe.

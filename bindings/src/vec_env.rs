@@ -26,11 +26,13 @@ type StepResult<'py> = (
 #[pymethods]
 impl PyVecEnv {
     /// `VecEnv(num_envs, task, preset="novice", protocol=None, max_episode_steps=None,
-    /// autoreset_mode="next-step", unit_actions=False, threads=0, population=None)`; `threads=0` uses one
-    /// thread per core, at most one per sub-environment; `population` is a population file's path or JSON text.
+    /// autoreset_mode="next-step", unit_actions=False, threads=0, population=None, reward="retention",
+    /// assist_cost=0.0)`; `threads=0` uses one thread per core, at most one per sub-environment; `population`
+    /// is a population file's path or JSON text; `reward` and `assist_cost` as `Env`'s.
     #[new]
     #[pyo3(signature = (num_envs, task, preset = "novice", protocol = None, max_episode_steps = None,
-                        autoreset_mode = "next-step", unit_actions = false, threads = 0, population = None))]
+                        autoreset_mode = "next-step", unit_actions = false, threads = 0, population = None,
+                        reward = "retention", assist_cost = 0.0))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         num_envs: usize,
@@ -42,13 +44,16 @@ impl PyVecEnv {
         unit_actions: bool,
         threads: usize,
         population: Option<&str>,
+        reward: &str,
+        assist_cost: f64,
     ) -> PyResult<Self> {
         let config = VectorConfig {
             autoreset: Autoreset::parse(autoreset_mode).map_err(Error::from)?,
             max_episode_steps,
             scale: options::scale(unit_actions),
         };
-        let opts = options::env_options(task, preset, protocol.as_deref(), population)?;
+        let mut opts = options::env_options(task, preset, protocol.as_deref(), population)?;
+        opts.reward = options::reward(reward, assist_cost)?;
         let env = options::build(&opts)?;
         let inner = VectorEnv::new(env, num_envs, config).map_err(Error::from)?;
         let pool = coachgym_coach::rollout::pool_for(threads, num_envs).map_err(Error::from)?;
@@ -217,7 +222,13 @@ impl PyVecEnv {
         let rewards: Vec<f64> = outcomes.iter().map(Outcome::reward).collect();
         let terms: Vec<bool> = outcomes.iter().map(Outcome::terminated).collect();
         let truncs: Vec<bool> = outcomes.iter().map(Outcome::truncated).collect();
-        let infos: Vec<_> = outcomes.iter().map(Outcome::info).collect();
+        let infos: Vec<_> = outcomes
+            .iter()
+            .map(|o| match o {
+                Outcome::Stepped(s) => Some(s),
+                Outcome::Reset | Outcome::Final(_) => None,
+            })
+            .collect();
         let finals: Vec<_> = outcomes.iter().map(Outcome::final_step).collect();
         let d = PyDict::new(py);
         if finals.iter().any(Option::is_some) {
@@ -234,7 +245,7 @@ impl PyVecEnv {
             d.set_item("final_obs", PyArray1::from_vec(py, objects))?;
             d.set_item("_final_obs", PyArray1::from_slice(py, &mask))?;
             let fd = PyDict::new(py);
-            let final_infos: Vec<_> = finals.iter().map(|f| f.map(|s| &s.info)).collect();
+            let final_infos: Vec<_> = finals.to_vec();
             info::stack_into(py, &fd, &final_infos)?;
             d.set_item("final_info", fd)?;
             d.set_item("_final_info", PyArray1::from_vec(py, mask))?;

@@ -21,6 +21,8 @@ pub enum Purpose {
     Reset = 3,
     /// Camera measurement noise.
     Camera = 4,
+    /// The probe trial the progress reward runs on a copy of the learner.
+    Probe = 5,
 }
 
 /// SplitMix64 finaliser: a bijective avalanche mix of a 64-bit word.

@@ -41,6 +41,11 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
             the preset's; default ``None``.
         unit_actions: ``False`` (default): the action is ``[alpha, c]`` in ``[0, 1] x [c_min, c_max]``;
             ``True``: a ``[-1, 1]^2`` float32 action mapped linearly onto that box (for stable-baselines3).
+        reward: ``"retention"`` (default, the v0 reward) or ``"progress"`` (dense: every trial pays the drop
+            of the learner's probe error; the episode's sum is the first probe error less the retention,
+            over ``error_ref``). See the class docs' reward rows.
+        assist_cost: cost per unit of ``alpha`` on each coached trial (>= 0, default 0): the reward adds
+            ``-assist_cost * alpha``.
 
     Each task's class (``BallReturnEnv``, ``TargetHittingEnv``) documents its action, observation fields,
     reward, starting state, episode end, info keys and version history.
@@ -56,13 +61,22 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
         protocol: ProtocolArg = None,
         unit_actions: bool = False,
         population: PopulationArg = None,
+        reward: str = "retention",
+        assist_cost: float = 0.0,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise _core.InvalidArgumentError(
                 f"render_mode: {render_mode!r} is not one of {self.metadata['render_modes']}"
             )
         self.render_mode = render_mode
-        self._core = _core.Env(self.task, preset, protocol_arg(protocol), population_arg(population))
+        self._core = _core.Env(
+            self.task,
+            preset,
+            protocol_arg(protocol),
+            population_arg(population),
+            reward,
+            float(assist_cost),
+        )
         self._unit = bool(unit_actions)
         self.observation_space = observation_space()
         self.action_space = action_space(self._core.c_range, self._unit)
@@ -75,6 +89,8 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
             "protocol": protocol,
             "unit_actions": unit_actions,
             "population": population,
+            "reward": reward,
+            "assist_cost": assist_cost,
         }
 
     @property

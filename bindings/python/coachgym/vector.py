@@ -32,7 +32,7 @@ class CoachVectorEnv(VectorEnv):
 
     Args:
         num_envs: number of sub-environments.
-        preset, protocol, unit_actions, population: as :class:`coachgym.envs.CoachEnv`.
+        preset, protocol, unit_actions, population, reward, assist_cost: as :class:`coachgym.envs.CoachEnv`.
         max_episode_steps: truncate after this many steps, as gymnasium's ``TimeLimit`` (``make_vec`` passes the
             registered value, the paper protocol's length).
         autoreset_mode: ``AutoresetMode.NEXT_STEP`` (default), ``SAME_STEP`` or ``DISABLED`` (or their values).
@@ -61,6 +61,8 @@ class CoachVectorEnv(VectorEnv):
         threads: int = 0,
         render_mode: str | None = None,
         population: PopulationArg = None,
+        reward: str = "retention",
+        assist_cost: float = 0.0,
     ) -> None:
         if render_mode is not None:
             raise _core.InvalidArgumentError(
@@ -82,6 +84,8 @@ class CoachVectorEnv(VectorEnv):
             bool(unit_actions),
             int(threads),
             population_arg(population),
+            reward,
+            float(assist_cost),
         )
         self._init_kwargs: dict[str, Any] = {
             "num_envs": num_envs,
@@ -92,6 +96,8 @@ class CoachVectorEnv(VectorEnv):
             "autoreset_mode": mode,
             "threads": threads,
             "population": population,
+            "reward": reward,
+            "assist_cost": assist_cost,
         }
         self.num_envs = int(num_envs)
         self.render_mode = None

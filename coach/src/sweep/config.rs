@@ -77,6 +77,7 @@ impl ScheduleConfig {
             preset: self.preset,
             protocol: Some(self.protocol()),
             population: self.loaded,
+            reward: Default::default(),
         }
     }
 

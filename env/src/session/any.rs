@@ -4,7 +4,7 @@ use super::{
     Action, ActionSpace, BallReturnEnv, BallReturnEnvConfig, Env, Observation, Protocol, Step,
     TargetHittingEnv, TargetHittingEnvConfig, Task,
 };
-use super::{Segment, TrialKind};
+use super::{RewardOptions, Segment, TrialKind};
 use crate::learner::{Preset, TaskPopulation};
 use crate::{Error, Result};
 use serde::de::{DeserializeOwned, IntoDeserializer};
@@ -36,6 +36,9 @@ pub struct EnvOptions {
     /// The learners, used instead of the preset's when given (a population file's). Default none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub population: Option<TaskPopulation>,
+    /// The reward's signal and assistance cost. Default: retention, no cost.
+    #[serde(default)]
+    pub reward: RewardOptions,
 }
 
 impl EnvOptions {
@@ -72,6 +75,7 @@ impl EnvOptions {
             preset: parse_name("preset", preset)?,
             protocol,
             population: None,
+            reward: RewardOptions::default(),
         })
     }
 
@@ -82,6 +86,7 @@ impl EnvOptions {
             preset: Preset::Novice,
             protocol: None,
             population: None,
+            reward: RewardOptions::default(),
         }
     }
 
@@ -128,6 +133,7 @@ impl AnyEnv {
             TaskPopulation::BallReturn(population) => {
                 let mut c = BallReturnEnvConfig {
                     population,
+                    reward: options.reward,
                     ..BallReturnEnvConfig::default()
                 };
                 if let Some(p) = &options.protocol {
@@ -138,6 +144,7 @@ impl AnyEnv {
             TaskPopulation::TargetHitting(population) => {
                 let mut c = TargetHittingEnvConfig {
                     population,
+                    reward: options.reward,
                     ..TargetHittingEnvConfig::default()
                 };
                 if let Some(p) = &options.protocol {

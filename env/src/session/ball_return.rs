@@ -3,14 +3,14 @@
 
 use super::episode::{started, validate_common, Episode};
 use super::{ball_return_info, BallReturnTrial};
-use super::{Action, ActionSpace, Env, Observation, Protocol, Step};
+use super::{Action, ActionSpace, Env, Observation, Protocol, RewardOptions, Step};
 use crate::ball_return::config::BallReturnConfig;
 use crate::ball_return::scene::condition;
 use crate::ball_return::trial::{run_trial, TrialSetup};
 use crate::learner::ball_return::{
     moved, population, reliance, sensed, BallReturnLearner, LearnerOperator, FEATURES,
 };
-use crate::learner::{Feedback, Population, Preset};
+use crate::learner::{Feedback, Plan, Population, Preset};
 use crate::rng::Purpose;
 use crate::Result;
 
@@ -30,6 +30,8 @@ pub struct BallReturnEnvConfig {
     pub error_ref_m: f64,
     /// Error a miss counts as in the reward, m (> 0). Default 0.5.
     pub miss_error_m: f64,
+    /// The reward's signal and assistance cost. Default: retention, no cost.
+    pub reward: RewardOptions,
 }
 
 impl Default for BallReturnEnvConfig {
@@ -44,6 +46,7 @@ impl Default for BallReturnEnvConfig {
             },
             error_ref_m: 0.3,
             miss_error_m: 0.5,
+            reward: RewardOptions::default(),
         }
     }
 }
@@ -58,6 +61,7 @@ impl BallReturnEnvConfig {
             &self.space,
             self.error_ref_m,
             self.miss_error_m,
+            &self.reward,
         )
     }
 }
@@ -94,6 +98,38 @@ impl BallReturnEnv {
         self.episode.as_ref()
     }
 
+    /// The probe error of `learner`, m: the apex error of a noise-free unassisted trial at `c = 1` on the
+    /// first trial's target and fall point, run on a copy (the learner learns nothing from it); `None` for a
+    /// probe with no apex.
+    fn probe(
+        &self,
+        learner: &BallReturnLearner,
+        seed: u64,
+        index: u64,
+        trial: usize,
+    ) -> Option<f64> {
+        let mut task = self.config.task;
+        task.c = 1.0;
+        let cond = condition(&task.scene, 0);
+        let d = learner.deviation();
+        let plan = Plan {
+            planned: d,
+            executed: d,
+            effort: learner.effort,
+        };
+        let mut operator =
+            LearnerOperator::new(&task, cond.target_m, &plan, 0.0, reliance(learner));
+        let setup = TrialSetup {
+            fall_x_m: cond.fall_m[0],
+            target_m: cond.target_m,
+            alpha: 0.0,
+        };
+        let mut rng = crate::rng::stream(seed, index, trial as u64, Purpose::Probe);
+        run_trial(&task, &setup, &mut operator, &mut rng, &mut [])
+            .ok()?
+            .error_m()
+    }
+
     /// Replaces the episode in progress (a restored state, checked by `state.rs`).
     pub(super) fn set_episode(&mut self, episode: Option<Episode<FEATURES>>) {
         self.episode = episode;
@@ -113,6 +149,11 @@ impl Env for BallReturnEnv {
         let c = &self.config;
         let params = c.population.sample(seed, learner);
         let skill_ref = [c.error_ref_m; 2];
+        let probe = c
+            .reward
+            .needs_probe()
+            .then(|| self.probe(&crate::learner::Learner::new(params), seed, learner, 0))
+            .flatten();
         let episode = Episode::new(
             seed,
             learner,
@@ -122,6 +163,8 @@ impl Env for BallReturnEnv {
             c.error_ref_m,
             skill_ref,
             c.miss_error_m,
+            c.reward,
+            probe,
         );
         self.episode = Some(episode);
         episode.observation()
@@ -182,6 +225,12 @@ impl Env for BallReturnEnv {
             },
             cfg.error_ref_m,
         );
-        Ok(ep.finish(&cfg.protocol, info))
+        let (learner, key, trial) = (ep.learner, ep.key(), ep.trial + 1);
+        let probe = ep.needs_probe();
+        let probe = probe
+            .then(|| self.probe(&learner, key.0, key.1, trial))
+            .flatten();
+        let ep = started(&mut self.episode)?;
+        Ok(ep.finish(&self.config.protocol, info, probe))
     }
 }

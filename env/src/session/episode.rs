@@ -2,21 +2,24 @@
 //! (which trial is next, what action applies, reward and observation after it).
 
 use super::{
-    Action, ActionSpace, EndReason, Observation, ObservationBuilder, Protocol, Reward, Step,
+    Action, ActionSpace, EndReason, Observation, ObservationBuilder, Protocol, Reward,
+    RewardOptions, Step,
 };
 use super::{TrialInfo, TrialKind};
 use crate::learner::{Learner, LearnerParams};
 use crate::rng::{stream, Purpose, Rng};
 use crate::{positive, Error, Result};
 
-/// Checks the settings every environment has: protocol, `c` range, error scale, miss error.
+/// Checks the settings every environment has: protocol, `c` range, error scale, miss error, reward.
 pub(super) fn validate_common(
     protocol: &Protocol,
     space: &ActionSpace,
     error_ref_m: f64,
     miss_error_m: f64,
+    reward: &RewardOptions,
 ) -> Result<()> {
     protocol.validate()?;
+    reward.validate()?;
     positive("c_min", space.c_min)?;
     if !(space.c_max >= space.c_min && space.c_max.is_finite()) {
         let reason = format!("must be finite and >= c_min = {}", space.c_min);
@@ -43,7 +46,8 @@ pub(super) struct Episode<const N: usize> {
 }
 
 impl<const N: usize> Episode<N> {
-    /// A fresh session of `protocol` with learner `params`, keyed `(seed, learner_index)`.
+    /// A fresh session of `protocol` with learner `params`, keyed `(seed, learner_index)`; `probe` is the
+    /// fresh learner's probe error (m) when the reward needs it.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         seed: u64,
@@ -54,6 +58,8 @@ impl<const N: usize> Episode<N> {
         error_ref_m: f64,
         skill_ref: [f64; 2],
         miss_error_m: f64,
+        reward: RewardOptions,
+        probe: Option<f64>,
     ) -> Self {
         Self {
             seed,
@@ -67,16 +73,17 @@ impl<const N: usize> Episode<N> {
                 space.c_min,
                 space.c_max,
             ),
-            reward: Reward::new(error_ref_m, miss_error_m),
+            reward: Reward::new(error_ref_m, miss_error_m, reward, probe),
         }
     }
 
     /// Whether `saved` can continue in the environment that made this fresh episode: the same learner
-    /// `(seed, learner)` with the same parameters (so the same population and configuration), with at most
-    /// `protocol_len` trials done.
+    /// `(seed, learner)` with the same parameters (so the same population and configuration) and reward
+    /// options, with at most `protocol_len` trials done.
     pub fn accepts(&self, saved: &Self, protocol_len: usize) -> bool {
         (self.seed, self.learner_index) == (saved.seed, saved.learner_index)
             && self.learner.params == saved.learner.params
+            && self.reward.options() == saved.reward.options()
             && saved.trial <= protocol_len
     }
 
@@ -115,15 +122,22 @@ impl<const N: usize> Episode<N> {
         stream(self.seed, self.learner_index, self.trial as u64, purpose)
     }
 
-    /// Closes the trial `info` describes: reward, observation, end of episode.
-    pub fn finish(&mut self, protocol: &Protocol, info: TrialInfo) -> Step {
+    /// Whether the reward needs the learner's probe error after each trial.
+    pub fn needs_probe(&self) -> bool {
+        self.reward.options().needs_probe()
+    }
+
+    /// Closes the trial `info` describes: reward (with the learner's `probe` error after it, m, when the
+    /// reward needs it), observation, end of episode.
+    pub fn finish(&mut self, protocol: &Protocol, info: TrialInfo, probe: Option<f64>) -> Step {
         self.trial += 1;
         let terminated = self.trial == protocol.len();
-        let reward = self.reward.trial(&info, terminated);
+        let terms = self.reward.trial(&info, terminated, probe);
         self.observation.record(protocol, &info);
         Step {
             observation: self.observation.observation(),
-            reward,
+            reward: terms.total,
+            terms,
             terminated,
             truncated: false,
             info,

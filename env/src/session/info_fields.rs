@@ -36,7 +36,8 @@ impl TrialInfo {
     ];
 
     /// The info table (key, meaning, when present), Markdown, one row per [`TrialInfo::FIELD_NAMES`] entry in
-    /// its order: the docs of Python's environments.
+    /// its order, then one per [`RewardTerms::FIELD_NAMES`](super::RewardTerms::FIELD_NAMES) entry (the
+    /// step's reward terms): the docs of Python's environments.
     pub const FIELD_DOC: &'static str = include_str!("doc/info.md");
 
     /// The fields the trial defines, by name, in the order of [`TrialInfo::FIELD_NAMES`]. A field whose value
@@ -85,7 +86,11 @@ mod tests {
             .skip(2)
             .map(|row| row.split('|').nth(1).unwrap().trim().trim_matches('`'))
             .collect();
-        assert_eq!(keys, TrialInfo::FIELD_NAMES);
+        let names: Vec<&str> = TrialInfo::FIELD_NAMES
+            .into_iter()
+            .chain(crate::session::RewardTerms::FIELD_NAMES)
+            .collect();
+        assert_eq!(keys, names);
     }
     use crate::session::{Action, AnyEnv, Env, EnvOptions, Task};
 

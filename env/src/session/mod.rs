@@ -30,7 +30,7 @@ pub use observation::{
 };
 pub use policy::{Context, Policy};
 pub use protocol::{Protocol, Segment, TrialKind, MAX_TRIALS};
-pub use reward::Reward;
+pub use reward::{Reward, RewardMode, RewardOptions, RewardTerms};
 pub use state::{STATE_FORMAT, STATE_VERSION};
 pub use target_hitting::{TargetHittingEnv, TargetHittingEnvConfig};
 pub use trial_info::{
@@ -134,8 +134,10 @@ pub enum EndReason {
 pub struct Step {
     /// The observation after the trial.
     pub observation: Observation,
-    /// The reward for the trial (see each environment's table).
+    /// The reward for the trial (see each environment's table): `terms.total`.
     pub reward: f64,
+    /// The reward's components (Python's info keys `reward_*`).
+    pub terms: RewardTerms,
     /// The session is over (the protocol ran out). Time limits belong to the registration, not here.
     pub terminated: bool,
     /// Always false from the environment itself; a wrapper's time limit sets it.
@@ -144,6 +146,13 @@ pub struct Step {
     pub info: TrialInfo,
     /// Set when `terminated` is.
     pub end: Option<EndReason>,
+}
+
+impl Step {
+    /// The info of the step by name: the trial's fields, then the reward's terms.
+    pub fn fields(&self) -> impl Iterator<Item = (&'static str, InfoValue)> + '_ {
+        self.info.fields().chain(self.terms.fields())
+    }
 }
 
 /// A coaching environment.

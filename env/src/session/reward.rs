@@ -1,43 +1,169 @@
-//! The default reward: improvement of unassisted performance, with retention counted at the end.
+//! The reward: a choice of signal (retention, or dense learning progress) plus an assistance cost.
+//!
+//! Each environment's docs (`doc/*.md`, the Reward row) define the terms for its task.
 
-use super::{TrialInfo, TrialKind};
+use super::{InfoValue, TrialInfo, TrialKind};
+use crate::{Error, Result};
+use serde::{Deserialize, Serialize};
 
 /// Weight of the newest unassisted trial in the running unassisted error.
 const SMOOTHING: f64 = 0.2;
 
-/// Tracks unassisted performance through a session and pays for its improvement.
+/// Which signal the reward pays (`doc/reward.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RewardMode {
+    /// Improvement of the running unassisted error on unassisted and test trials, 0 on coached trials, plus
+    /// the retention gain on the last trial (the env's v0 reward). The default.
+    #[default]
+    Retention,
+    /// Dense: after every trial, the drop of the learner's probe error (a noise-free unassisted trial run on
+    /// a copy of the learner), with the last trial closing on the measured retention.
+    Progress,
+}
+
+impl RewardMode {
+    /// The mode's name as Python and files spell it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            RewardMode::Retention => "retention",
+            RewardMode::Progress => "progress",
+        }
+    }
+}
+
+/// The reward's settings: its signal and the cost of help.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RewardOptions {
+    /// The signal. Default [`RewardMode::Retention`].
+    #[serde(default)]
+    pub mode: RewardMode,
+    /// Cost per unit of `alpha` on each coached trial (reward units, >= 0): the reward adds
+    /// `-assist_cost * alpha`. Default 0.
+    #[serde(default)]
+    pub assist_cost: f64,
+}
+
+impl RewardOptions {
+    /// Checks `assist_cost` (finite, >= 0).
+    pub fn validate(&self) -> Result<()> {
+        if !(self.assist_cost.is_finite() && self.assist_cost >= 0.0) {
+            return Err(Error::Invalid {
+                name: "assist_cost",
+                reason: format!("must be finite and >= 0, got {}", self.assist_cost),
+            });
+        }
+        Ok(())
+    }
+
+    /// Whether the environment must run a probe trial after each trial (and at reset).
+    pub fn needs_probe(&self) -> bool {
+        self.mode == RewardMode::Progress
+    }
+}
+
+/// One trial's reward and its components (each recorded in Python's `info`). Equality is bitwise, so
+/// identical runs compare equal although absent terms are NaN.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RewardTerms {
+    /// The reward paid: the mode's term plus `assist`.
+    pub total: f64,
+    /// The retention term (computed in every mode).
+    pub retention: f64,
+    /// The progress term; NaN unless the mode is progress.
+    pub progress: f64,
+    /// The assistance cost, `-assist_cost * alpha` (<= 0; 0 off coached trials).
+    pub assist: f64,
+    /// The learner's probe error after the trial, m; NaN unless the mode is progress.
+    pub probe_error_m: f64,
+}
+
+impl RewardTerms {
+    /// The info keys of the terms, in [`RewardTerms::fields`] order (documented after the trial's keys in
+    /// [`TrialInfo::FIELD_DOC`]).
+    pub const FIELD_NAMES: [&'static str; 5] = [
+        "reward",
+        "reward_retention",
+        "reward_progress",
+        "reward_assist",
+        "probe_error_m",
+    ];
+
+    /// The defined terms by name (NaN terms left out).
+    pub fn fields(&self) -> impl Iterator<Item = (&'static str, InfoValue)> {
+        let values = [
+            self.total,
+            self.retention,
+            self.progress,
+            self.assist,
+            self.probe_error_m,
+        ];
+        Self::FIELD_NAMES
+            .into_iter()
+            .zip(values)
+            .filter(|(_, v)| v.is_finite())
+            .map(|(k, v)| (k, InfoValue::Float(v)))
+    }
+}
+
+impl PartialEq for RewardTerms {
+    fn eq(&self, other: &Self) -> bool {
+        let bits = |t: &Self| {
+            [t.total, t.retention, t.progress, t.assist, t.probe_error_m].map(f64::to_bits)
+        };
+        bits(self) == bits(other)
+    }
+}
+
+/// Tracks a session's errors and pays each trial's reward.
 ///
-/// - On unassisted and test trials: `(E_before - E_after) / error_ref`, where `E` is an exponential average
-///   (weight 0.2) of unassisted errors, started at the first unassisted error. Summed over a session this
-///   telescopes to the drop of the running error.
-/// - On coached trials: 0 (performance while helped is not learning).
-/// - On the last trial, in addition: `(baseline - retention) / error_ref`, the improvement of the mean test
-///   error over the mean error of the first unassisted segment.
-///
-/// A trial without an outcome counts as `miss_error` (m).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+/// A trial without an outcome counts as `miss_error` (m), in every term.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Reward {
     error_ref: f64,
     miss_error: f64,
     running: Option<f64>,
     baseline: (f64, usize, bool),
     test: (f64, usize),
+    /// The settings (absent in states saved before the option existed: the default).
+    #[serde(default)]
+    options: RewardOptions,
+    /// The last probe error, m (progress mode).
+    #[serde(default)]
+    probe: Option<f64>,
 }
 
 impl Reward {
-    /// A fresh tracker with error scale `error_ref` and miss error `miss_error`, both m.
-    pub fn new(error_ref: f64, miss_error: f64) -> Self {
+    /// A fresh tracker with error scale `error_ref` and miss error `miss_error`, both m; `probe` is the
+    /// learner's probe error at the start (m; needed by the progress mode, else ignored).
+    pub fn new(
+        error_ref: f64,
+        miss_error: f64,
+        options: RewardOptions,
+        probe: Option<f64>,
+    ) -> Self {
         Self {
             error_ref,
             miss_error,
             running: None,
             baseline: (0.0, 0, true),
             test: (0.0, 0),
+            options,
+            probe: options
+                .needs_probe()
+                .then(|| probe.unwrap_or(miss_error).min(miss_error)),
         }
     }
 
-    /// The reward for one finished trial; `last` marks the session's last trial.
-    pub fn trial(&mut self, info: &TrialInfo, last: bool) -> f64 {
+    /// The settings.
+    pub fn options(&self) -> RewardOptions {
+        self.options
+    }
+
+    /// The reward for one finished trial; `last` marks the session's last trial, `probe` the learner's probe
+    /// error after it (m; `None` for a probe without an outcome, or when the mode needs none).
+    pub fn trial(&mut self, info: &TrialInfo, last: bool, probe: Option<f64>) -> RewardTerms {
         let e = info.error_m.unwrap_or(self.miss_error);
         let mut r = 0.0;
         match info.kind {
@@ -59,54 +185,46 @@ impl Reward {
                 r += (before - after) / self.error_ref;
             }
         }
-        if last && self.baseline.1 > 0 && self.test.1 > 0 {
+        let retention = (self.test.1 > 0).then(|| self.test.0 / self.test.1 as f64);
+        if let (true, true, Some(retention)) = (last, self.baseline.1 > 0, retention) {
             let baseline = self.baseline.0 / self.baseline.1 as f64;
-            let retention = self.test.0 / self.test.1 as f64;
             r += (baseline - retention) / self.error_ref;
         }
-        r
+        let (progress, probe_error_m) = match self.options.mode {
+            RewardMode::Retention => (f64::NAN, f64::NAN),
+            RewardMode::Progress => {
+                let after = probe.unwrap_or(self.miss_error).min(self.miss_error);
+                let before = self.probe.unwrap_or(after);
+                self.probe = Some(after);
+                // The last trial closes on the measured retention, so the episode's sum telescopes to
+                // (first probe - retention) / error_ref.
+                let end = if last {
+                    retention.unwrap_or(after)
+                } else {
+                    after
+                };
+                ((before - end) / self.error_ref, after)
+            }
+        };
+        let assist = if info.kind == TrialKind::Coached {
+            -self.options.assist_cost * info.alpha
+        } else {
+            0.0
+        };
+        let signal = match self.options.mode {
+            RewardMode::Retention => r,
+            RewardMode::Progress => progress,
+        };
+        RewardTerms {
+            total: signal + assist,
+            retention: r,
+            progress,
+            assist,
+            probe_error_m,
+        }
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn info(kind: TrialKind, e: Option<f64>) -> TrialInfo {
-        TrialInfo {
-            trial: 0,
-            kind,
-            alpha: 0.0,
-            c: 1.0,
-            hit: e.is_some(),
-            error_m: e,
-            score: 0.0,
-            skill: [f64::NAN; 2],
-            skill_error: [f64::NAN; 2],
-            timing_error_s: f64::NAN,
-            velocity_rmse_m_per_s: f64::NAN,
-            max_force_n: 0.0,
-            ticks: 0,
-        }
-    }
-
-    #[test]
-    fn pays_for_unassisted_improvement_and_retention_only() {
-        let mut r = Reward::new(0.3, 0.5);
-        assert_eq!(r.trial(&info(TrialKind::Unassisted, Some(0.3)), false), 0.0);
-        let a = r.trial(&info(TrialKind::Unassisted, Some(0.15)), false);
-        assert!((a - 0.2 * 0.15 / 0.3).abs() < 1e-12, "{a}");
-        assert_eq!(
-            r.trial(&info(TrialKind::Coached, Some(0.0)), false),
-            0.0,
-            "help is not learning"
-        );
-        let worse = r.trial(&info(TrialKind::Test, None), false);
-        assert!(worse < 0.0, "a miss counts as 0.5 m");
-        let last = r.trial(&info(TrialKind::Test, Some(0.1)), true);
-        // baseline (0.3 + 0.15) / 2 = 0.225, retention (0.5 + 0.1) / 2 = 0.3: retention term -0.25.
-        let running_before = 0.27 + 0.2 * (0.5 - 0.27);
-        let step = (running_before - (running_before + 0.2 * (0.1 - running_before))) / 0.3;
-        assert!((last - (step - 0.075 / 0.3)).abs() < 1e-12, "{last}");
-    }
-}
+#[path = "reward_tests.rs"]
+mod tests;

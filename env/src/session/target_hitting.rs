@@ -3,12 +3,12 @@
 
 use super::episode::{started, validate_common, Episode};
 use super::{target_hitting_info, TargetHittingTrial, TARGET_HITTING_SKILL_REF};
-use super::{Action, ActionSpace, Env, Observation, Protocol, Step};
+use super::{Action, ActionSpace, Env, Observation, Protocol, RewardOptions, Step};
 use crate::learner::target_hitting::{
     feedback, hand_plan, hand_share, learn, population, Desired, LearnerHand, TargetHittingLearner,
     FEATURES,
 };
-use crate::learner::{Population, Preset};
+use crate::learner::{Learner, Plan, Population, Preset};
 use crate::rng::Purpose;
 use crate::target_hitting::config::{Skill, TaskConfig, TRAINING_TARGET};
 use crate::target_hitting::manipulandum::PidGains;
@@ -34,6 +34,8 @@ pub struct TargetHittingEnvConfig {
     pub error_ref_m: f64,
     /// Error a trial without a wall hit counts as in the reward, m (> 0). Default 1.0.
     pub miss_error_m: f64,
+    /// The reward's signal and assistance cost. Default: retention, no cost.
+    pub reward: RewardOptions,
 }
 
 impl Default for TargetHittingEnvConfig {
@@ -50,6 +52,7 @@ impl Default for TargetHittingEnvConfig {
             teaching_gains: PidGains::default(),
             error_ref_m: 0.3,
             miss_error_m: 1.0,
+            reward: RewardOptions::default(),
         }
     }
 }
@@ -65,6 +68,7 @@ impl TargetHittingEnvConfig {
             &self.space,
             self.error_ref_m,
             self.miss_error_m,
+            &self.reward,
         )?;
         crate::finite("desired.theta_rad", self.desired.theta_rad)?;
         positive("desired.v_m_per_s", self.desired.v_m_per_s).map(|_| ())
@@ -126,6 +130,33 @@ impl TargetHittingEnv {
         self.episode.as_ref()
     }
 
+    /// The probe error of `learner`, m: the wall error `e_p` of a noise-free unassisted trial at `c = 1`, run
+    /// on a copy (the learner learns nothing from it); `None` for a probe without a wall hit.
+    fn probe(&self, learner: &TargetHittingLearner) -> Option<f64> {
+        let cfg = &self.config;
+        let settings = TrialSettings {
+            c: 1.0,
+            duration_s: self.desired.t_f_s,
+        };
+        let runner = TrialRunner::new(&cfg.task, &settings).ok()?;
+        let d = learner.deviation();
+        let plan = Plan {
+            planned: d,
+            executed: d,
+            effort: learner.effort,
+        };
+        let hand_plan = hand_plan(
+            cfg.desired,
+            self.desired.t_c_s,
+            self.desired.t_f_s,
+            &plan,
+            1.0,
+        );
+        let mut hand =
+            LearnerHand::new(&cfg.task, hand_plan.ok()?, hand_share(learner, 0.0)).ok()?;
+        runner.run(&mut hand, None, None).ok()?.outcome.e_p_m()
+    }
+
     /// Replaces the episode in progress (a restored state, checked by `state.rs`).
     pub(super) fn set_episode(&mut self, episode: Option<Episode<FEATURES>>) {
         self.episode = episode;
@@ -144,6 +175,11 @@ impl Env for TargetHittingEnv {
     fn reset_learner(&mut self, seed: u64, learner: u64) -> Observation {
         let c = &self.config;
         let params = c.population.sample(seed, learner);
+        let probe = c
+            .reward
+            .needs_probe()
+            .then(|| self.probe(&Learner::new(params)))
+            .flatten();
         let episode = Episode::new(
             seed,
             learner,
@@ -153,6 +189,8 @@ impl Env for TargetHittingEnv {
             c.error_ref_m,
             TARGET_HITTING_SKILL_REF,
             c.miss_error_m,
+            c.reward,
+            probe,
         );
         self.episode = Some(episode);
         episode.observation()
@@ -221,6 +259,9 @@ impl Env for TargetHittingEnv {
             max_force_n: f64::NAN,
             ticks: result.samples,
         });
-        Ok(ep.finish(&cfg.protocol, info))
+        let (learner, probe) = (ep.learner, ep.needs_probe());
+        let probe = probe.then(|| self.probe(&learner)).flatten();
+        let ep = started(&mut self.episode)?;
+        Ok(ep.finish(&self.config.protocol, info, probe))
     }
 }
