@@ -12,6 +12,7 @@ pub mod error;
 pub mod info;
 pub mod options;
 pub mod policy;
+pub mod returns;
 pub mod rollout;
 pub mod sweep;
 pub mod tune;
@@ -68,6 +69,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<policy::PyPolicyFile>()?;
     m.add_class::<policy::PyMlp>()?;
     m.add_function(wrap_pyfunction!(rollout::py_rollouts, m)?)?;
+    m.add_function(wrap_pyfunction!(returns::py_baseline_returns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(tune::py_tune, m)?)?;
     m.add_function(wrap_pyfunction!(paper_protocol, m)?)?;

@@ -32,6 +32,7 @@ pub mod optimise;
 pub mod population;
 mod progress;
 pub mod reproduce;
+pub mod returns;
 pub mod rollout;
 pub mod sweep;
 pub mod tune;

@@ -202,6 +202,16 @@ def rollouts(
 ) -> dict[str, Any]:
     """Whole sessions of ``policy`` for learners ``(seed, first_learner + k)``, as NumPy arrays."""
 
+def baseline_returns(
+    task: str,
+    seeds: list[int],
+    learners: int,
+    reward: str = "retention",
+    assist_cost: float = 0.0,
+    threads: int = 0,
+) -> list[dict[str, Any]]:
+    """Every default-sweep baseline's mean episode return on ``task`` (``coach::returns``)."""
+
 def sweep(
     config: str | dict[str, Any] | None,
     out: str | PathLike[str],

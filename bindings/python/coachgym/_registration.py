@@ -26,7 +26,10 @@ def register_envs() -> None:
     """Registers every environment once, without ``max_episode_steps``: an episode is the protocol in force
     (the paper's by default, or the ``protocol=`` given to ``make``) and ends with ``terminated=True`` after its
     last trial, so a custom protocol of any length reaches its test trials. A ``max_episode_steps`` passed to
-    ``gymnasium.make`` still adds gymnasium's ``TimeLimit``."""
+    ``gymnasium.make`` still adds gymnasium's ``TimeLimit``. Each env's ``reward_threshold`` is the best
+    baseline's published mean episode return under the default reward (:mod:`coachgym.scores`)."""
+    from coachgym.scores import reward_threshold
+
     for env_id, task, entry_point, vector_entry_point in ENVS:
         if env_id in gym.registry:
             continue
@@ -34,5 +37,6 @@ def register_envs() -> None:
             id=env_id,
             entry_point=entry_point,
             vector_entry_point=vector_entry_point,
+            reward_threshold=reward_threshold(env_id),
             kwargs={"preset": "novice", "protocol": None, "unit_actions": False, "population": None},
         )

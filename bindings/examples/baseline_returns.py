@@ -1,0 +1,69 @@
+"""Measures every baseline's mean episode return per environment and reward mode, and publishes the table.
+
+    python bindings/examples/baseline_returns.py [--learners 100] [--seeds 1 2 3] [--check-seeds 11 22 33]
+
+Runs each default-sweep baseline (``coachgym sweep --print-default``) on novice learners ``0..learners`` of
+each seed, one paper-protocol session each, under every reward mode; writes the table the package ships
+(``bindings/python/coachgym/_baseline_returns.py``: each env's ``reward_threshold`` is its best baseline's
+mean under the default reward) and prints it as Markdown, with the same measure on the out-of-sample seeds
+beside it (``--check-seeds``; not used for the thresholds).
+"""
+
+from __future__ import annotations
+
+import argparse
+import pathlib
+import pprint
+import time
+
+from coachgym.scores import _TASKS, baseline_returns
+
+MODES = ["retention", "progress"]
+OUT = pathlib.Path(__file__).resolve().parents[1] / "python" / "coachgym" / "_baseline_returns.py"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--learners", type=int, default=100, help="learners per seed (default 100)")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3], help="population seeds (1 2 3)")
+    ap.add_argument("--check-seeds", type=int, nargs="*", default=[11, 22, 33], help="out of sample")
+    ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--no-write", action="store_true", help="print only")
+    a = ap.parse_args()
+    start = time.time()
+    table: dict = {"seeds": a.seeds, "learners": a.learners, "returns": {}}
+    lines = [
+        f"| env | reward | baseline | seeds {' '.join(map(str, a.seeds))}: mean ± SE "
+        f"| seeds {' '.join(map(str, a.check_seeds))}: mean ± SE |",
+        "|---|---|---|---|---|",
+    ]
+    for env_id in _TASKS:
+        table["returns"][env_id] = {}
+        for mode in MODES:
+            rows = baseline_returns(env_id, seeds=a.seeds, learners=a.learners, reward=mode, threads=a.threads)
+            check = (
+                baseline_returns(env_id, seeds=a.check_seeds, learners=a.learners, reward=mode, threads=a.threads)
+                if a.check_seeds
+                else [None] * len(rows)
+            )
+            table["returns"][env_id][mode] = [{k: r[k] for k in ("name", "mean", "se", "episodes")} for r in rows]
+            best = max(r["mean"] for r in rows)
+            for r, c in zip(rows, check):
+                mark = " **best**" if r["mean"] == best else ""
+                out = f"{c['mean']:.4f} ± {c['se']:.4f}" if c else "-"
+                lines.append(
+                    f"| {env_id.split('/')[1]} | {mode} | {r['name']}{mark} | {r['mean']:.4f} ± {r['se']:.4f} | {out} |"
+                )
+    print("\n".join(lines))
+    print(f"\n{a.learners} learners per seed; {time.time() - start:.0f} s")
+    if not a.no_write:
+        OUT.write_text(
+            '"""The published baseline returns (written by bindings/examples/baseline_returns.py; do not edit)."""\n\n'
+            "from typing import Any\n\n"
+            f"TABLE: dict[str, Any] = {pprint.pformat(table, width=110, sort_dicts=False)}\n"
+        )
+        print(f"wrote {OUT}")
+
+
+if __name__ == "__main__":
+    main()
