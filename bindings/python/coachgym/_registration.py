@@ -28,7 +28,7 @@ def register_envs() -> None:
     last trial, so a custom protocol of any length reaches its test trials. A ``max_episode_steps`` passed to
     ``gymnasium.make`` still adds gymnasium's ``TimeLimit``. Each env's ``reward_threshold`` is the best
     baseline's published mean episode return under the default reward (:mod:`coachgym.scores`)."""
-    from coachgym.scores import reward_threshold
+    from coachgym.scores import registered_threshold
 
     for env_id, task, entry_point, vector_entry_point in ENVS:
         if env_id in gym.registry:
@@ -37,6 +37,6 @@ def register_envs() -> None:
             id=env_id,
             entry_point=entry_point,
             vector_entry_point=vector_entry_point,
-            reward_threshold=reward_threshold(env_id),
+            reward_threshold=registered_threshold(env_id),
             kwargs={"preset": "novice", "protocol": None, "unit_actions": False, "population": None},
         )

@@ -14,7 +14,7 @@ from typing import Any
 from coachgym import _core
 from coachgym._baseline_returns import TABLE
 
-__all__ = ["TABLE", "baseline_returns", "reward_threshold", "best_baseline"]
+__all__ = ["TABLE", "baseline_returns", "best_baseline", "registered_threshold", "reward_threshold"]
 
 #: The env ids' tasks.
 _TASKS = {"coachgym/TargetHitting-v0": "target-hitting", "coachgym/BallReturn-v0": "ball-return"}
@@ -53,3 +53,10 @@ def best_baseline(env_id: str, reward: str = "retention") -> dict[str, Any]:
 def reward_threshold(env_id: str, reward: str = "retention") -> float:
     """The best baseline's published mean episode return on ``env_id`` under ``reward``."""
     return float(best_baseline(env_id, reward)["mean"])
+
+
+def registered_threshold(env_id: str) -> float | None:
+    """The ``reward_threshold`` registered for ``env_id``: :func:`reward_threshold` under the default reward,
+    ``None`` while the table has no entry for it (before the script first ran)."""
+    rows = TABLE.get("returns", {}).get(env_id, {}).get("retention")
+    return reward_threshold(env_id) if rows else None

@@ -1,0 +1,86 @@
+"""stable-baselines3 PPO on coachgym's native vector env (an SB3 ``VecEnv`` adapter, about 40 lines).
+
+    pip install torch --index-url https://download.pytorch.org/whl/cpu   # CPU build, not CUDA
+    pip install stable-baselines3
+    python bindings/examples/sb3_native.py --env-id coachgym/BallReturn-v0 --total-timesteps 200000
+
+stable-baselines3 steps its own ``VecEnv`` API, so ``NativeVecEnv`` adapts a ``coachgym.CoachVectorEnv``
+(same-step autoreset, unit actions): every sub-environment is stepped in Rust in one call. The settings
+that matter here: ``reward="progress"`` (dense; the default retention reward pays nothing on coached trials,
+so credit must reach back over a whole block), ``gamma=0.99``, and ``n_steps`` a few dozen steps per env.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+from stable_baselines3 import PPO
+from stable_baselines3.common.vec_env import VecEnv
+
+import coachgym
+
+
+class NativeVecEnv(VecEnv):
+    """A ``coachgym.CoachVectorEnv`` as a stable-baselines3 ``VecEnv``."""
+
+    def __init__(self, env_id: str, num_envs: int, seeds: list[int], **kwargs: Any) -> None:
+        cls = coachgym.BallReturnVectorEnv if "BallReturn" in env_id else coachgym.TargetHittingVectorEnv
+        self.envs = cls(num_envs, unit_actions=True, autoreset_mode="SameStep", **kwargs)
+        self._seeds = [seeds[i % len(seeds)] for i in range(num_envs)]
+        self._learners = [100_000 * (i // len(seeds)) for i in range(num_envs)]
+        self._actions = np.zeros((num_envs, 2))
+        super().__init__(num_envs, self.envs.single_observation_space, self.envs.single_action_space)
+
+    def reset(self) -> np.ndarray:
+        obs, _ = self.envs.reset(seed=self._seeds, options={"learner": self._learners})
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.clip(actions, -1.0, 1.0).astype(np.float64)
+
+    def step_wait(self) -> Any:
+        obs, rewards, term, trunc, info = self.envs.step(self._actions)
+        done = term | trunc
+        infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
+        for i in np.flatnonzero(done):
+            infos[i]["terminal_observation"] = info["final_obs"][i]
+            infos[i]["TimeLimit.truncated"] = bool(trunc[i] and not term[i])
+        return obs, rewards.astype(np.float32), done, infos
+
+    def close(self) -> None:
+        self.envs.close()
+
+    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+        return [getattr(self.envs, attr_name)] * self.num_envs
+
+    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        setattr(self.envs, attr_name, value)
+
+    def env_method(self, method_name: str, *args: Any, indices: Any = None, **kwargs: Any) -> list[Any]:
+        return [getattr(self.envs, method_name)(*args, **kwargs)]
+
+    def env_is_wrapped(self, wrapper_class: Any, indices: Any = None) -> list[bool]:
+        return [False] * self.num_envs
+
+    def seed(self, seed: int | None = None) -> list[int | None]:
+        return [None] * self.num_envs
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--env-id", default="coachgym/BallReturn-v0", choices=coachgym.ENV_IDS)
+    ap.add_argument("--total-timesteps", type=int, default=200_000)
+    ap.add_argument("--num-envs", type=int, default=16)
+    ap.add_argument("--reward", default="progress")
+    a = ap.parse_args()
+    venv = NativeVecEnv(a.env_id, a.num_envs, seeds=[1, 2, 3], reward=a.reward)
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=256, gamma=0.99, gae_lambda=0.95,
+                learning_rate=3e-4, n_epochs=10, seed=1, verbose=1)
+    model.learn(a.total_timesteps)
+    model.save(f"ppo-{a.env_id.split('/')[1]}")
+
+
+if __name__ == "__main__":
+    main()

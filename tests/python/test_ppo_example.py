@@ -1,0 +1,38 @@
+"""A brief run of bindings/examples/ppo_jax.py on both envs: it trains on the native vector env, evaluates on
+held-out learners against no help, and reports finite figures (the learning itself is measured by longer
+runs, see bindings/README.md)."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "bindings" / "examples" / "ppo_jax.py"
+
+
+def load():
+    spec = importlib.util.spec_from_file_location("ppo_jax", EXAMPLE)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["ppo_jax"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_a_brief_ppo_run_trains_and_evaluates_on_held_out_learners(env_id):
+    ppo = load()
+    steps = 2 * 4 * 32
+    args = ppo.parse_args(
+        ["--env-id", env_id, "--total-timesteps", str(steps), "--num-envs", "4", "--num-steps", "32",
+         "--update-epochs", "2", "--eval-learners", "3", "--threads", "2"]
+    )
+    out = ppo.train(args)
+    assert out["timesteps"] == steps and out["eval_seed"] == 11
+    for k in ["eval_return_ppo", "eval_return_no_help", "paired_diff", "retention_ppo_m"]:
+        assert np.isfinite(out[k]), k
+    assert 0.0 < out["retention_no_help_m"] < 1.0
+    # The paired difference of progress returns is the retention gain over no help, in units of error_ref.
+    gain = (out["retention_no_help_m"] - out["retention_ppo_m"]) / 0.3
+    assert abs(out["paired_diff"] - gain) < 1e-6
