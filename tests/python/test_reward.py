@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
+from gymnasium.utils.env_checker import data_equivalence
 import pytest
 
 import coachgym
@@ -24,7 +25,7 @@ def episode(env_id: str, **kwargs) -> list[tuple[float, dict]]:
 
 def test_the_default_reward_is_retention_and_records_its_terms(env_id):
     steps = episode(env_id)
-    assert steps == episode(env_id, reward="retention")
+    assert data_equivalence(steps, episode(env_id, reward="retention"), exact=True)
     for r, info in steps:
         assert info["reward"] == r == info["reward_retention"] + info["reward_assist"]
         assert info["reward_assist"] == 0.0

@@ -14,7 +14,8 @@ def test_the_registered_threshold_is_the_best_published_baseline(env_id):
     rows = scores.TABLE["returns"][env_id]["retention"]
     best = max(r["mean"] for r in rows)
     assert gym.spec(env_id).reward_threshold == best == scores.reward_threshold(env_id)
-    assert {r["name"] for r in rows} >= {next(n for n in (r["name"] for r in rows) if "no" in n)}
+    prefix = "br" if "BallReturn" in env_id else "th"
+    assert f"{prefix}-no-assist" in {r["name"] for r in rows}
     for mode in ["retention", "progress"]:
         assert all(r["episodes"] >= 100 and r["se"] > 0 for r in scores.TABLE["returns"][env_id][mode])
 

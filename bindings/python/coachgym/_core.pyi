@@ -24,6 +24,7 @@ __all__ = [
     "SolverError",
     "VecEnv",
     "action_bounds",
+    "baseline_returns",
     "env_doc",
     "named_protocol",
     "paper_protocol",
