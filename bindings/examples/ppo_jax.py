@@ -12,7 +12,8 @@ objective plus a per-learner constant, see the env docs).
 
 Training uses learners of population seeds 1, 2 and 3 only. The evaluation is held out: learners
 ``0..eval_learners`` of ``--eval-seed`` (default 11), the policy's mean action against no help
-``(alpha, c) = (0, 1)`` on the same learners. Because the progress return is ``(P_0 - retention) /
+``(alpha, c) = (0, 1)``, the constant ``(0.5, 1)`` (the PV paper's method) and the untrained network, each on
+the same learners (paired differences with their standard errors). Because the progress return is ``(P_0 - retention) /
 error_ref`` with ``P_0`` fixed per learner, the paired return difference is the retention gain over no help
 in units of ``error_ref``. Prints one JSON line with the result.
 """
@@ -197,10 +198,11 @@ def evaluate(
     return total, np.mean(test_err, axis=0)
 
 
-def no_help(args: argparse.Namespace) -> Any:
+def constant(args: argparse.Namespace, alpha: float, c: float = 1.0) -> Any:
+    """The constant schedule ``(alpha, c)`` as unit actions (``alpha = 0, c = 1``: no help)."""
     lo, hi = make_env(args, 1).core.c_range
-    unit_c = 2.0 * (1.0 - lo) / (hi - lo) - 1.0
-    return lambda obs: np.tile([-1.0, unit_c], (obs.shape[0], 1))
+    unit = [2.0 * alpha - 1.0, 2.0 * (c - lo) / (hi - lo) - 1.0]
+    return lambda obs: np.tile(unit, (obs.shape[0], 1))
 
 
 def train(args: argparse.Namespace) -> dict[str, Any]:
@@ -212,6 +214,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     key = jax.random.PRNGKey(args.seed)
     key, k = jax.random.split(key)
     params = init_params(k, coachgym.OBS_DIM, 2, args.init_log_std)
+    initial = params
     schedule = (
         optax.linear_schedule(args.learning_rate, 0.0, iterations * args.update_epochs * args.num_minibatches)
         if args.anneal_lr
@@ -269,11 +272,22 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
                   f"return(last 20) {recent:.4f} v_loss {float(aux['v_loss']):.4g}", flush=True)
     envs.close()
 
-    ppo = lambda o: np.asarray(mean_action(params, jnp.asarray(o, jnp.float32)))  # noqa: E731
-    ret_ppo, retention_ppo = evaluate(args, ppo, args.eval_seed, args.eval_learners)
-    ret_none, retention_none = evaluate(args, no_help(args), args.eval_seed, args.eval_learners)
+    def net(p: dict[str, Any]) -> Any:
+        return lambda o: np.asarray(mean_action(p, jnp.asarray(o, jnp.float32)))
+
+    ppo = net(params)
+    seed, m = args.eval_seed, args.eval_learners
+    ret_ppo, retention_ppo = evaluate(args, ppo, seed, m)
+    ret_none, retention_none = evaluate(args, constant(args, 0.0), seed, m)
+    ret_half, _ = evaluate(args, constant(args, 0.5), seed, m)
+    ret_init, _ = evaluate(args, net(initial), seed, m)
+
+    def paired(other: np.ndarray) -> tuple[float, float]:
+        d = ret_ppo - other
+        return float(d.mean()), float(d.std(ddof=1) / np.sqrt(len(d))) if len(d) > 1 else 0.0
+
     diff = ret_ppo - ret_none
-    se = float(diff.std(ddof=1) / np.sqrt(len(diff))) if len(diff) > 1 else 0.0
+    se = paired(ret_none)[1]
     alpha = float(np.mean((ppo(np.zeros((1, coachgym.OBS_DIM))) + 1) / 2))
     return {
         "env_id": args.env_id,
@@ -289,6 +303,10 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
         "paired_diff": float(diff.mean()),
         "paired_diff_se": se,
         "better_for_learners": int((diff > 0).sum()),
+        "eval_return_constant_0.5": float(ret_half.mean()),
+        "paired_diff_vs_constant_0.5": paired(ret_half),
+        "eval_return_initial_net": float(ret_init.mean()),
+        "paired_diff_vs_initial_net": paired(ret_init),
         "retention_ppo_m": float(retention_ppo.mean()),
         "retention_no_help_m": float(retention_none.mean()),
         "alpha_at_zero_obs": alpha,

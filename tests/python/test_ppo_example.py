@@ -30,8 +30,10 @@ def test_a_brief_ppo_run_trains_and_evaluates_on_held_out_learners(env_id):
     )
     out = ppo.train(args)
     assert out["timesteps"] == steps and out["eval_seed"] == 11
-    for k in ["eval_return_ppo", "eval_return_no_help", "paired_diff", "retention_ppo_m"]:
+    for k in ["eval_return_ppo", "eval_return_no_help", "paired_diff", "retention_ppo_m",
+              "eval_return_constant_0.5", "eval_return_initial_net"]:
         assert np.isfinite(out[k]), k
+    assert np.isfinite(out["paired_diff_vs_constant_0.5"]).all()
     assert 0.0 < out["retention_no_help_m"] < 1.0
     # The paired difference of progress returns is the retention gain over no help, in units of error_ref.
     gain = (out["retention_no_help_m"] - out["retention_ppo_m"]) / 0.3
