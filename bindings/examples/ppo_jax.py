@@ -58,6 +58,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--threads", type=int, default=0, help="env threads (0: one per core)")
     p.add_argument("--eval-seed", type=int, default=11)
     p.add_argument("--eval-learners", type=int, default=64)
+    p.add_argument("--val-learners", type=int, default=0,
+                   help="also evaluate PPO against no help on learners 50000.. of seed 1 (in sample, not "
+                        "trained on): the figure to choose settings by, leaving --eval-seed held out")
     return p.parse_args(argv)
 
 
@@ -178,12 +181,12 @@ def make_env(args: argparse.Namespace, num_envs: int, autoreset: str = "Disabled
 
 
 def evaluate(
-    args: argparse.Namespace, policy: Any, seed: int, learners: int
+    args: argparse.Namespace, policy: Any, seed: int, learners: int, first: int = 0
 ) -> tuple[np.ndarray, np.ndarray]:
     """Episode returns and retention (mean test-trial error, m) of ``policy(obs) -> unit actions`` on learners
-    ``0..learners`` of ``seed``, one episode each."""
+    ``first..first + learners`` of ``seed``, one episode each."""
     envs = make_env(args, learners)
-    obs, _ = envs.reset(seed=[seed] * learners, options={"learner": list(range(learners))})
+    obs, _ = envs.reset(seed=[seed] * learners, options={"learner": list(range(first, first + learners))})
     total = np.zeros(learners)
     test_err: list[np.ndarray] = []
     done = np.zeros(learners, bool)
@@ -288,6 +291,12 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
 
     diff = ret_ppo - ret_none
     se = paired(ret_none)[1]
+    val = None
+    if args.val_learners:
+        v_ppo, _ = evaluate(args, ppo, 1, args.val_learners, 50_000)
+        v_none, _ = evaluate(args, constant(args, 0.0), 1, args.val_learners, 50_000)
+        d = v_ppo - v_none
+        val = [float(d.mean()), float(d.std(ddof=1) / np.sqrt(len(d)))]
     alpha = float(np.mean((ppo(np.zeros((1, coachgym.OBS_DIM))) + 1) / 2))
     return {
         "env_id": args.env_id,
@@ -310,6 +319,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
         "retention_ppo_m": float(retention_ppo.mean()),
         "retention_no_help_m": float(retention_none.mean()),
         "alpha_at_zero_obs": alpha,
+        "validation_diff_vs_no_help": val,
         "seconds": round(time.time() - start, 1),
     }
 
