@@ -25,9 +25,8 @@ pub fn py_baseline_returns<'py>(
     let task = options::task(task)?;
     let reward = options::reward(reward, assist_cost)?;
     let pool = coachgym_coach::rollout::pool(threads).map_err(Error::from)?;
-    let rows = py.detach(|| {
-        guard(|| Ok(baseline_returns(&pool, task, reward, &seeds, learners)?))
-    })?;
+    let rows =
+        py.detach(|| guard(|| Ok(baseline_returns(&pool, task, reward, &seeds, learners)?)))?;
     rows.into_iter()
         .map(|r| {
             let d = PyDict::new(py);

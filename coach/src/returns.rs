@@ -103,7 +103,9 @@ mod tests {
             .filter(|s| s.task == Task::TargetHitting)
             .count();
         assert_eq!(one.len(), names);
-        assert!(one.iter().all(|r| r.episodes == 4 && r.mean.is_finite() && r.se >= 0.0));
+        assert!(one
+            .iter()
+            .all(|r| r.episodes == 4 && r.mean.is_finite() && r.se >= 0.0));
         assert_eq!(one, run(2));
     }
 

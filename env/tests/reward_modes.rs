@@ -52,7 +52,10 @@ fn progress_is_dense_aligned_with_retention_and_leaves_the_learner_alone() {
             .filter(|s| s.info.kind == TrialKind::Coached)
             .map(|s| s.reward)
             .collect();
-        assert!(coached.iter().any(|r| *r != 0.0), "{task:?}: coached trials are paid");
+        assert!(
+            coached.iter().any(|r| *r != 0.0),
+            "{task:?}: coached trials are paid"
+        );
         // The sum telescopes: (P_0 - retention) / error_ref, P_0 recovered from the first trial's term.
         let first = &progress[0];
         let p0 = first.terms.probe_error_m + first.reward * 0.3;
@@ -64,7 +67,10 @@ fn progress_is_dense_aligned_with_retention_and_leaves_the_learner_alone() {
             .collect();
         let measured = tests.iter().sum::<f64>() / tests.len() as f64;
         let sum: f64 = progress.iter().map(|s| s.reward).sum();
-        assert!((sum - (p0 - measured) / 0.3).abs() < 1e-9, "{task:?}: {sum}");
+        assert!(
+            (sum - (p0 - measured) / 0.3).abs() < 1e-9,
+            "{task:?}: {sum}"
+        );
     }
 }
 
@@ -77,7 +83,11 @@ fn the_assistance_cost_is_charged_on_coached_trials_in_the_reward() {
             assist_cost: 0.05,
         };
         for (a, b) in plain.iter().zip(run(task, cost)) {
-            let want = if a.info.kind == TrialKind::Coached { -0.03 } else { 0.0 };
+            let want = if a.info.kind == TrialKind::Coached {
+                -0.03
+            } else {
+                0.0
+            };
             assert!((b.terms.assist - want).abs() < 1e-12);
             assert!((b.reward - (a.reward + want)).abs() < 1e-12, "{task:?}");
         }
