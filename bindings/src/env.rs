@@ -26,20 +26,26 @@ pub struct PyEnv {
 
 #[pymethods]
 impl PyEnv {
-    /// `Env(task, preset="novice", protocol=None, population=None)`: `task` is `"ball-return"` or
-    /// `"target-hitting"`, `protocol` a list of `(kind, trials)` with kind `"unassisted"`, `"coached"` or
-    /// `"test"` (default the task's paper's), `population` a population file's path or JSON text; `render`
-    /// records each trial's scene for `render()` (default off).
+    /// `Env(task, preset="novice", protocol=None, population=None, reward="retention", assist_cost=0.0,
+    /// render=False)`: `task` is `"ball-return"` or `"target-hitting"`, `protocol` a list of `(kind, trials)`
+    /// with kind `"unassisted"`, `"coached"` or `"test"` (default the task's paper's), `population` a
+    /// population file's path or JSON text, `reward` `"retention"` or `"progress"`, `assist_cost` the cost per
+    /// unit of `alpha` on coached trials (>= 0); `render` records each trial's scene for `render()` (default
+    /// off).
     #[new]
-    #[pyo3(signature = (task, preset = "novice", protocol = None, population = None, render = false))]
+    #[pyo3(signature = (task, preset = "novice", protocol = None, population = None, reward = "retention",
+                        assist_cost = 0.0, render = false))]
     fn new(
         task: &str,
         preset: &str,
         protocol: Option<Vec<(String, usize)>>,
         population: Option<&str>,
+        reward: &str,
+        assist_cost: f64,
         render: bool,
     ) -> PyResult<Self> {
-        let options = options::env_options(task, preset, protocol.as_deref(), population)?;
+        let mut options = options::env_options(task, preset, protocol.as_deref(), population)?;
+        options.reward = options::reward(reward, assist_cost)?;
         let mut env = options::build(&options)?;
         env.record_scenes(render);
         let log = render.then(|| SessionLog::new(env.protocol(), env.action_space()));
@@ -66,6 +72,18 @@ impl PyEnv {
     fn c_range(&self) -> (f64, f64) {
         let s = self.env.action_space();
         (s.c_min, s.c_max)
+    }
+
+    /// The reward's mode (`"retention"` or `"progress"`).
+    #[getter]
+    fn reward(&self) -> &'static str {
+        self.options.reward.mode.name()
+    }
+
+    /// The reward's cost per unit of `alpha` on coached trials.
+    #[getter]
+    fn assist_cost(&self) -> f64 {
+        self.options.reward.assist_cost
     }
 
     /// The protocol as `(kind, trials)` pairs.
@@ -137,7 +155,7 @@ impl PyEnv {
             step.reward,
             step.terminated,
             step.truncated,
-            info::dict(py, &step.info)?,
+            info::dict(py, &step)?,
         ))
     }
 

@@ -14,6 +14,7 @@ pub mod error;
 pub mod info;
 pub mod options;
 pub mod policy;
+pub mod returns;
 pub mod rollout;
 pub mod stats;
 pub mod sweep;
@@ -72,6 +73,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<policy::PyMlp>()?;
     m.add_function(wrap_pyfunction!(rollout::py_rollouts, m)?)?;
     m.add_function(wrap_pyfunction!(bench::py_bench, m)?)?;
+    m.add_function(wrap_pyfunction!(returns::py_baseline_returns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep_append, m)?)?;

@@ -24,6 +24,7 @@ __all__ = [
     "SolverError",
     "VecEnv",
     "action_bounds",
+    "baseline_returns",
     "bench",
     "env_doc",
     "named_protocol",
@@ -85,6 +86,8 @@ class Env:
         preset: str = "novice",
         protocol: _Segments | None = None,
         population: str | None = None,
+        reward: str = "retention",
+        assist_cost: float = 0.0,
         render: bool = False,
     ) -> Self: ...
     @property
@@ -93,6 +96,10 @@ class Env:
     def preset(self) -> str: ...
     @property
     def c_range(self) -> tuple[float, float]: ...
+    @property
+    def reward(self) -> str: ...
+    @property
+    def assist_cost(self) -> float: ...
     @property
     def protocol(self) -> list[tuple[str, int]]: ...
     @property
@@ -131,6 +138,8 @@ class VecEnv:
         unit_actions: bool = False,
         threads: int = 0,
         population: str | None = None,
+        reward: str = "retention",
+        assist_cost: float = 0.0,
     ) -> Self: ...
     @property
     def num_envs(self) -> int: ...
@@ -207,6 +216,16 @@ def rollouts(
     threads: int = 0,
 ) -> dict[str, Any]:
     """Whole sessions of ``policy`` for learners ``(seed, first_learner + k)``, as NumPy arrays."""
+
+def baseline_returns(
+    task: str,
+    seeds: list[int],
+    learners: int,
+    reward: str = "retention",
+    assist_cost: float = 0.0,
+    threads: int = 0,
+) -> list[dict[str, Any]]:
+    """Every default-sweep baseline's mean episode return on ``task`` (``coach::returns``)."""
 
 def bench(task: str, sessions: int = 32, threads: int = 1) -> dict[str, Any]:
     """One ``coachgym bench`` measurement of ``task``: ``ticks``, ``seconds``, ``ticks_per_s``, ..."""
