@@ -12,6 +12,7 @@ pub(crate) mod execute;
 pub(crate) mod outdir;
 pub(crate) mod parquet;
 pub(crate) mod record;
+pub(crate) mod remote;
 pub(crate) mod store;
 
 pub use chunk::{ChunkId, Format};
@@ -19,6 +20,9 @@ pub use dataset::DATASET_DIR;
 pub use execute::{execute, execute_in, ExecuteOptions, SweepResults};
 pub use outdir::{OutDir, LOCK_FILE};
 pub use record::LearnerRecord;
+pub use remote::{
+    chunk_ids, compute_chunk, config_from_wire, config_to_wire, ChunkStore, Finished,
+};
 pub use store::{Chunk, ResultsSink, ResultsWriter, RESULTS_FILE};
 pub(crate) mod metrics;
 pub(crate) mod reduce;
