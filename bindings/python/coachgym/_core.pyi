@@ -25,6 +25,8 @@ __all__ = [
     "SweepStore",
     "VecEnv",
     "action_bounds",
+    "baseline_returns",
+    "bench",
     "env_doc",
     "named_protocol",
     "paired",
@@ -52,6 +54,7 @@ OBS_DOC: Final[str]
 INFO_DOC: Final[str]
 TRIAL_KINDS: Final[tuple[str, ...]]
 PROTOCOL_NAMES: Final[tuple[str, ...]]
+FRAME_SHAPE: Final[tuple[int, int, int]]
 POLICY_FORMAT: Final[str]
 POLICY_VERSION: Final[int]
 __version__: Final[str]
@@ -91,6 +94,9 @@ class Env:
         preset: str = "novice",
         protocol: _Segments | None = None,
         population: str | None = None,
+        reward: str = "retention",
+        assist_cost: float = 0.0,
+        render: bool = False,
     ) -> Self: ...
     @property
     def task(self) -> str: ...
@@ -98,6 +104,10 @@ class Env:
     def preset(self) -> str: ...
     @property
     def c_range(self) -> tuple[float, float]: ...
+    @property
+    def reward(self) -> str: ...
+    @property
+    def assist_cost(self) -> float: ...
     @property
     def protocol(self) -> list[tuple[str, int]]: ...
     @property
@@ -112,6 +122,12 @@ class Env:
         self, a0: float, a1: float, unit: bool = False
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """Runs one trial with ``(alpha, c)`` (or a ``[-1, 1]^2`` action with ``unit=True``)."""
+    def render(self) -> npt.NDArray[np.uint8]:
+        """The frame now, uint8 ``FRAME_SHAPE`` (needs ``render=True``)."""
+    def save_render_state(self) -> str | None:
+        """The session log the frame's progress strip shows, as JSON text (``None`` without ``render=True``)."""
+    def restore_render_state(self, state: str) -> None:
+        """Restores a log saved by ``save_render_state``."""
     @staticmethod
     def observation_bounds() -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]: ...
 
@@ -130,6 +146,8 @@ class VecEnv:
         unit_actions: bool = False,
         threads: int = 0,
         population: str | None = None,
+        reward: str = "retention",
+        assist_cost: float = 0.0,
     ) -> Self: ...
     @property
     def num_envs(self) -> int: ...
@@ -206,6 +224,19 @@ def rollouts(
     threads: int = 0,
 ) -> dict[str, Any]:
     """Whole sessions of ``policy`` for learners ``(seed, first_learner + k)``, as NumPy arrays."""
+
+def baseline_returns(
+    task: str,
+    seeds: list[int],
+    learners: int,
+    reward: str = "retention",
+    assist_cost: float = 0.0,
+    threads: int = 0,
+) -> list[dict[str, Any]]:
+    """Every default-sweep baseline's mean episode return on ``task`` (``coach::returns``)."""
+
+def bench(task: str, sessions: int = 32, threads: int = 1) -> dict[str, Any]:
+    """One ``coachgym bench`` measurement of ``task``: ``ticks``, ``seconds``, ``ticks_per_s``, ..."""
 
 def sweep(
     config: str | dict[str, Any] | None,

@@ -2,13 +2,14 @@
 #![doc = include_str!("doc/target_hitting.md")]
 
 use super::episode::{started, validate_common, Episode};
+use super::scene::{NextTrial, Scene, Stage, TargetHittingRecorder};
 use super::{target_hitting_info, TargetHittingTrial, TARGET_HITTING_SKILL_REF};
-use super::{Action, ActionSpace, Env, Observation, Protocol, Step};
+use super::{Action, ActionSpace, Env, Observation, Protocol, RewardOptions, Step};
 use crate::learner::target_hitting::{
     feedback, hand_plan, hand_share, learn, population, Desired, LearnerHand, TargetHittingLearner,
     FEATURES,
 };
-use crate::learner::{Population, Preset};
+use crate::learner::{Learner, Plan, Population, Preset};
 use crate::rng::Purpose;
 use crate::target_hitting::config::{Skill, TaskConfig, TRAINING_TARGET};
 use crate::target_hitting::manipulandum::PidGains;
@@ -34,6 +35,8 @@ pub struct TargetHittingEnvConfig {
     pub error_ref_m: f64,
     /// Error a trial without a wall hit counts as in the reward, m (> 0). Default 1.0.
     pub miss_error_m: f64,
+    /// The reward's signal and assistance cost. Default: retention, no cost.
+    pub reward: RewardOptions,
 }
 
 impl Default for TargetHittingEnvConfig {
@@ -50,6 +53,7 @@ impl Default for TargetHittingEnvConfig {
             teaching_gains: PidGains::default(),
             error_ref_m: 0.3,
             miss_error_m: 1.0,
+            reward: RewardOptions::default(),
         }
     }
 }
@@ -65,6 +69,7 @@ impl TargetHittingEnvConfig {
             &self.space,
             self.error_ref_m,
             self.miss_error_m,
+            &self.reward,
         )?;
         crate::finite("desired.theta_rad", self.desired.theta_rad)?;
         positive("desired.v_m_per_s", self.desired.v_m_per_s).map(|_| ())
@@ -81,6 +86,8 @@ pub struct TargetHittingEnv {
     primitive_v: Vec<f64>,
     velocity: Vec<f64>,
     episode: Option<Episode<FEATURES>>,
+    /// The scene recorder, while recording (`record_scenes`).
+    scenes: Option<Box<TargetHittingRecorder>>,
 }
 
 impl TargetHittingEnv {
@@ -103,7 +110,43 @@ impl TargetHittingEnv {
             primitive_v,
             velocity: vec![0.0; samples],
             episode: None,
+            scenes: None,
         })
+    }
+
+    /// Starts or stops recording each trial's scene for [`Self::scene`]. Default off.
+    pub fn record_scenes(&mut self, on: bool) {
+        self.scenes = on.then(Box::default);
+    }
+
+    /// What a frame shows now: the VT court, the next trial, the last trial's path (while recording).
+    pub fn scene(&self) -> Scene {
+        let t = &self.config.task;
+        let protocol = &self.config.protocol;
+        let next = self.episode.as_ref().and_then(|ep| {
+            protocol.kind(ep.trial).map(|kind| NextTrial {
+                trial: ep.trial,
+                kind,
+                target_m: t.target_m,
+                release_m: t.ball_start_m,
+            })
+        });
+        let d = self.config.desired;
+        Scene {
+            stage: Stage::TargetHitting {
+                pivot_m: t.pivot_m,
+                racket_length_m: t.racket_length_m,
+                target_m: t.target_m,
+                ground_y_m: t.ground_y_m,
+                ball_start_m: t.ball_start_m,
+                ball_radius_m: t.r_b_m,
+                theta_per_x: crate::target_hitting::THETA_PER_X,
+                desired: [d.theta_rad, d.v_m_per_s],
+            },
+            trials: protocol.len(),
+            next,
+            last: self.scenes.as_ref().and_then(|r| r.last),
+        }
     }
 
     /// The configuration.
@@ -126,9 +169,39 @@ impl TargetHittingEnv {
         self.episode.as_ref()
     }
 
+    /// The probe error of `learner`, m: the wall error `e_p` of a noise-free unassisted trial at `c = 1`, run
+    /// on a copy (the learner learns nothing from it); `None` for a probe without a wall hit.
+    fn probe(&self, learner: &TargetHittingLearner) -> Option<f64> {
+        let cfg = &self.config;
+        let settings = TrialSettings {
+            c: 1.0,
+            duration_s: self.desired.t_f_s,
+        };
+        let runner = TrialRunner::new(&cfg.task, &settings).ok()?;
+        let d = learner.deviation();
+        let plan = Plan {
+            planned: d,
+            executed: d,
+            effort: learner.effort,
+        };
+        let hand_plan = hand_plan(
+            cfg.desired,
+            self.desired.t_c_s,
+            self.desired.t_f_s,
+            &plan,
+            1.0,
+        );
+        let mut hand =
+            LearnerHand::new(&cfg.task, hand_plan.ok()?, hand_share(learner, 0.0)).ok()?;
+        runner.run(&mut hand, None, None).ok()?.outcome.e_p_m()
+    }
+
     /// Replaces the episode in progress (a restored state, checked by `state.rs`).
     pub(super) fn set_episode(&mut self, episode: Option<Episode<FEATURES>>) {
         self.episode = episode;
+        if let Some(r) = &mut self.scenes {
+            r.last = None;
+        }
     }
 }
 
@@ -144,6 +217,11 @@ impl Env for TargetHittingEnv {
     fn reset_learner(&mut self, seed: u64, learner: u64) -> Observation {
         let c = &self.config;
         let params = c.population.sample(seed, learner);
+        let probe = c
+            .reward
+            .needs_probe()
+            .then(|| self.probe(&Learner::new(params)))
+            .flatten();
         let episode = Episode::new(
             seed,
             learner,
@@ -153,8 +231,13 @@ impl Env for TargetHittingEnv {
             c.error_ref_m,
             TARGET_HITTING_SKILL_REF,
             c.miss_error_m,
+            c.reward,
+            probe,
         );
         self.episode = Some(episode);
+        if let Some(r) = &mut self.scenes {
+            r.last = None;
+        }
         episode.observation()
     }
 
@@ -221,6 +304,13 @@ impl Env for TargetHittingEnv {
             max_force_n: f64::NAN,
             ticks: result.samples,
         });
-        Ok(ep.finish(&cfg.protocol, info))
+        if let Some(r) = &mut self.scenes {
+            let teaching = teaching.map(|t| (t.reference, t.gains));
+            r.finish(&cfg.task, c, teaching, v, &result, &info)?;
+        }
+        let (learner, probe) = (ep.learner, ep.needs_probe());
+        let probe = probe.then(|| self.probe(&learner)).flatten();
+        let ep = started(&mut self.episode)?;
+        Ok(ep.finish(&self.config.protocol, info, probe))
     }
 }
