@@ -2,7 +2,9 @@
 //! and the summary as plain dicts. Ctrl-C in Python stops it the way the CLI's does (finished chunks saved).
 
 use crate::error::{guard, Error};
-use coachgym_coach::sweep::{execute, summarise, ExecuteOptions, SweepConfig, SweepResults};
+use coachgym_coach::sweep::{
+    execute, summarise, ExecuteOptions, Format, LearnerRecord, SweepConfig, SweepResults,
+};
 use numpy::{PyArray1, PyArrayMethods as _};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -41,9 +43,9 @@ fn schedule<'py>(
     py: Python<'py>,
     results: &SweepResults,
     s: usize,
+    records: &[LearnerRecord],
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc = &results.config.schedules[s];
-    let records = &results.records[s];
     let rows = records.len();
     let width = records.iter().map(|r| r.score.len()).max().unwrap_or(0);
     let matrix = |f: &dyn Fn(&coachgym_coach::sweep::LearnerRecord, usize) -> Option<f64>| {
@@ -100,6 +102,7 @@ pub fn py_sweep<'py>(
                 threads,
                 resume,
                 stop: &stop,
+                format: Format::default(),
             };
             // Called on this thread after every saved chunk: a pending Ctrl-C stops the sweep.
             let mut progress = |_: u64, _: u64| {
@@ -117,12 +120,13 @@ pub fn py_sweep<'py>(
         }
         Err(e) => return Err(e.into()),
     };
-    let summary = guard(|| to_json(&summarise(&results)))?;
+    let summary = guard(|| to_json(&summarise(&results)?))?;
+    let records = guard(|| Ok(results.records()?))?;
     let d = PyDict::new(py);
     d.set_item("summary", json_loads(py, &summary)?)?;
     let schedules = PyList::empty(py);
-    for s in 0..results.records.len() {
-        schedules.append(schedule(py, &results, s)?)?;
+    for (s, r) in records.iter().enumerate() {
+        schedules.append(schedule(py, &results, s, r)?)?;
     }
     d.set_item("schedules", schedules)?;
     d.set_item("out", out)?;

@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
-import gymnasium as gym
-import numpy as np
-import pytest
+import os
 
-import coachgym
+# render_mode="human" opens its pygame window on SDL's dummy driver here (check_env makes every declared mode).
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+import gymnasium as gym  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+import coachgym  # noqa: E402
 
 #: A short session (5 unassisted, 5 coached, 5 test) so episode ends are reached in a few steps.
 SHORT = [("unassisted", 5), ("coached", 5), ("test", 5)]

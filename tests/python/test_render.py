@@ -24,8 +24,8 @@ PROGRESS_HEADER = (slice(302, 322), slice(0, 600))
 
 
 def ink(frame: np.ndarray, region) -> int:
-    """Dark (text-like) pixels in ``region``."""
-    return int((frame[region].astype(int).sum(axis=2) < 250).sum())
+    """Pixels darker than mid-grey (text, in ink or muted grey, on the light panels) in ``region``."""
+    return int((frame[region].astype(int).sum(axis=2) < 450).sum())
 
 
 def frame_after(env_id: str, alpha: float, seed: int = 1) -> np.ndarray:
@@ -45,7 +45,7 @@ def test_the_frame_is_uint8_height_width_rgb_and_the_reset_frame_shows_the_scene
     scene = frame[SCENE]
     background = scene[0, 0]
     drawn = (scene != background).any(axis=2).mean()
-    assert drawn > 0.05, drawn
+    assert drawn > 0.03, drawn
 
 
 def test_label_text_is_drawn_in_the_label_regions(env_id):

@@ -17,6 +17,7 @@ __all__ = [
     "TRIAL_KINDS",
     "CoachgymError",
     "Env",
+    "FRAME_SHAPE",
     "FileError",
     "InvalidArgumentError",
     "Mlp",
