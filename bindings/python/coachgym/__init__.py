@@ -19,6 +19,7 @@ from coachgym._core import (
     PolicyFile,
     SolverError,
     __version__,
+    bench,
     paired,
 )
 from coachgym._registration import ENVS, register_envs
@@ -50,6 +51,7 @@ __all__ = [
     "TargetHittingEnv",
     "TargetHittingVectorEnv",
     "__version__",
+    "bench",
     "mlp_actions",
     "mlp_policy",
     "paired",

@@ -25,12 +25,17 @@ __all__ = [
     "SolverError",
     "VecEnv",
     "action_bounds",
+    "bench",
     "env_doc",
     "named_protocol",
     "paired",
     "paper_protocol",
     "rollouts",
     "sweep",
+    "sweep_append",
+    "sweep_chunk",
+    "sweep_done",
+    "sweep_summary",
     "tune",
     "__version__",
 ]
@@ -204,13 +209,34 @@ def rollouts(
 ) -> dict[str, Any]:
     """Whole sessions of ``policy`` for learners ``(seed, first_learner + k)``, as NumPy arrays."""
 
+def bench(task: str, sessions: int = 32, threads: int = 1) -> dict[str, Any]:
+    """One ``coachgym bench`` measurement of ``task``: ``ticks``, ``seconds``, ``ticks_per_s``, ..."""
+
 def sweep(
     config: str | dict[str, Any] | None,
     out: str | PathLike[str],
     threads: int = 0,
     resume: bool = False,
+    arrays: bool = True,
 ) -> dict[str, Any]:
-    """A whole sweep (``coach::sweep``): ``{"summary": ..., "schedules": [...], "out": ...}``."""
+    """A whole sweep (``coach::sweep``): ``{"summary": ..., "schedules": [...], "out": ..., "dataset": ...}``."""
+
+def sweep_chunk(
+    config: str | dict[str, Any] | None,
+    schedule: int,
+    chunk: int,
+    threads: int = 0,
+) -> bytes:
+    """One chunk of a sweep, computed: the bytes of its Parquet file."""
+
+def sweep_append(config: str | dict[str, Any] | None, out: str | PathLike[str], data: bytes) -> bool:
+    """Saves a chunk file's bytes into the dataset of ``out``; ``False`` if it was there already."""
+
+def sweep_done(config: str | dict[str, Any] | None, out: str | PathLike[str]) -> list[tuple[int, int]]:
+    """The ``(schedule, chunk)`` ids saved whole in ``out``, sorted."""
+
+def sweep_summary(config: str | dict[str, Any] | None, out: str | PathLike[str]) -> dict[str, Any]:
+    """The summary of the finished sweep in ``out``."""
 
 def tune(
     config: str | dict[str, Any] | None,
