@@ -3,15 +3,20 @@
 //!
 //! Each class wraps one Rust type: [`env::PyEnv`] an `AnyEnv`, [`vec_env::PyVecEnv`] a `VectorEnv` stepped on
 //! rayon, [`policy::PyPolicyFile`] a `PolicyFile`, [`policy::PyMlp`] an `Mlp`; [`rollout::py_rollouts`] runs
-//! `coach::rollout::rollouts`, [`sweep::py_sweep`] a whole `coach::sweep`, [`tune::py_tune`] a whole `coachgym tune`, [`stats::py_paired`] a paired comparison. The names Python shows (observation
-//! fields, trial kinds, paper protocols) come from the Rust constants. Rust errors arrive as the exceptions of
-//! [`error`], never as a crash of the interpreter.
+//! `coach::rollout::rollouts`, [`sweep::py_sweep`] a whole `coach::sweep`, [`tune::py_tune`] a whole
+//! `coachgym tune`, [`stats::py_paired`] a paired comparison, [`bench::py_bench`] one `coachgym bench`
+//! measurement; [`distributed`] holds the chunk and candidate seams `coachgym.distributed` schedules on Ray.
+//! The names Python shows (observation fields, trial kinds, paper protocols) come from the Rust constants.
+//! Rust errors arrive as the exceptions of [`error`], never as a crash of the interpreter.
 
+pub mod bench;
+pub mod distributed;
 pub mod env;
 pub mod error;
 pub mod info;
 pub mod options;
 pub mod policy;
+pub mod returns;
 pub mod rollout;
 pub mod stats;
 pub mod sweep;
@@ -69,6 +74,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<policy::PyPolicyFile>()?;
     m.add_class::<policy::PyMlp>()?;
     m.add_function(wrap_pyfunction!(rollout::py_rollouts, m)?)?;
+    m.add_function(wrap_pyfunction!(bench::py_bench, m)?)?;
+    m.add_function(wrap_pyfunction!(returns::py_baseline_returns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::py_sweep_append, m)?)?;
@@ -76,6 +83,18 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::py_sweep_summary, m)?)?;
     m.add_function(wrap_pyfunction!(tune::py_tune, m)?)?;
     m.add_function(wrap_pyfunction!(stats::py_paired, m)?)?;
+    m.add_class::<distributed::PySweepStore>()?;
+    for f in [
+        wrap_pyfunction!(distributed::sweep_wire_config, m)?,
+        wrap_pyfunction!(distributed::sweep_chunks, m)?,
+        wrap_pyfunction!(distributed::sweep_compute_chunk, m)?,
+        wrap_pyfunction!(distributed::tune_wire_config, m)?,
+        wrap_pyfunction!(distributed::tune_searches, m)?,
+        wrap_pyfunction!(distributed::tune_evaluate, m)?,
+        wrap_pyfunction!(distributed::tune_with, m)?,
+    ] {
+        m.add_function(f)?;
+    }
     m.add_function(wrap_pyfunction!(paper_protocol, m)?)?;
     m.add_function(wrap_pyfunction!(named_protocol, m)?)?;
     m.add_function(wrap_pyfunction!(action_bounds, m)?)?;
@@ -90,6 +109,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         PyTuple::new(py, TrialKind::ALL.map(TrialKind::name))?,
     )?;
     m.add("PROTOCOL_NAMES", PyTuple::new(py, Protocol::NAMES)?)?;
+    m.add(
+        "FRAME_SHAPE",
+        (coachgym_render::HEIGHT, coachgym_render::WIDTH, 3usize),
+    )?;
     m.add("POLICY_FORMAT", coachgym_baselines::FORMAT)?;
     m.add("POLICY_VERSION", coachgym_baselines::VERSION)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -22,8 +22,11 @@ __all__ = [
     "Mlp",
     "PolicyFile",
     "SolverError",
+    "SweepStore",
     "VecEnv",
     "action_bounds",
+    "baseline_returns",
+    "bench",
     "env_doc",
     "named_protocol",
     "paired",
@@ -34,7 +37,14 @@ __all__ = [
     "sweep_chunk",
     "sweep_done",
     "sweep_summary",
+    "sweep_chunks",
+    "sweep_compute_chunk",
+    "sweep_wire_config",
     "tune",
+    "tune_evaluate",
+    "tune_searches",
+    "tune_with",
+    "tune_wire_config",
     "__version__",
 ]
 
@@ -44,6 +54,7 @@ OBS_DOC: Final[str]
 INFO_DOC: Final[str]
 TRIAL_KINDS: Final[tuple[str, ...]]
 PROTOCOL_NAMES: Final[tuple[str, ...]]
+FRAME_SHAPE: Final[tuple[int, int, int]]
 POLICY_FORMAT: Final[str]
 POLICY_VERSION: Final[int]
 __version__: Final[str]
@@ -83,6 +94,9 @@ class Env:
         preset: str = "novice",
         protocol: _Segments | None = None,
         population: str | None = None,
+        reward: str = "retention",
+        assist_cost: float = 0.0,
+        render: bool = False,
     ) -> Self: ...
     @property
     def task(self) -> str: ...
@@ -90,6 +104,10 @@ class Env:
     def preset(self) -> str: ...
     @property
     def c_range(self) -> tuple[float, float]: ...
+    @property
+    def reward(self) -> str: ...
+    @property
+    def assist_cost(self) -> float: ...
     @property
     def protocol(self) -> list[tuple[str, int]]: ...
     @property
@@ -104,6 +122,12 @@ class Env:
         self, a0: float, a1: float, unit: bool = False
     ) -> tuple[npt.NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         """Runs one trial with ``(alpha, c)`` (or a ``[-1, 1]^2`` action with ``unit=True``)."""
+    def render(self) -> npt.NDArray[np.uint8]:
+        """The frame now, uint8 ``FRAME_SHAPE`` (needs ``render=True``)."""
+    def save_render_state(self) -> str | None:
+        """The session log the frame's progress strip shows, as JSON text (``None`` without ``render=True``)."""
+    def restore_render_state(self, state: str) -> None:
+        """Restores a log saved by ``save_render_state``."""
     @staticmethod
     def observation_bounds() -> tuple[npt.NDArray[np.float32], npt.NDArray[np.float32]]: ...
 
@@ -122,6 +146,8 @@ class VecEnv:
         unit_actions: bool = False,
         threads: int = 0,
         population: str | None = None,
+        reward: str = "retention",
+        assist_cost: float = 0.0,
     ) -> Self: ...
     @property
     def num_envs(self) -> int: ...
@@ -199,6 +225,19 @@ def rollouts(
 ) -> dict[str, Any]:
     """Whole sessions of ``policy`` for learners ``(seed, first_learner + k)``, as NumPy arrays."""
 
+def baseline_returns(
+    task: str,
+    seeds: list[int],
+    learners: int,
+    reward: str = "retention",
+    assist_cost: float = 0.0,
+    threads: int = 0,
+) -> list[dict[str, Any]]:
+    """Every default-sweep baseline's mean episode return on ``task`` (``coach::returns``)."""
+
+def bench(task: str, sessions: int = 32, threads: int = 1) -> dict[str, Any]:
+    """One ``coachgym bench`` measurement of ``task``: ``ticks``, ``seconds``, ``ticks_per_s``, ..."""
+
 def sweep(
     config: str | dict[str, Any] | None,
     out: str | PathLike[str],
@@ -240,3 +279,54 @@ def paired(x: list[float], y: list[float], level: float = 0.95) -> dict[str, Any
 
 def env_doc(task: str) -> str:
     """The docs of ``task``'s environment (Markdown), as Rust's ``Task::env_doc``."""
+
+# The seams ``coachgym.distributed`` schedules on Ray (Rust ``coach::sweep::chunk``, ``coach::tune::remote``).
+
+def sweep_wire_config(
+    config: str | dict[str, Any] | None = None, path: str | PathLike[str] | None = None
+) -> str:
+    """The sweep config as sent to workers (JSON), from ``path`` or ``config`` (None: the default)."""
+
+def sweep_chunks(config: str) -> list[tuple[int, int, str, int, int]]:
+    """Every chunk: ``(schedule, chunk, schedule name, first learner, end learner)``."""
+
+def sweep_compute_chunk(config: str, schedule: int, chunk: int, threads: int = 1) -> bytes:
+    """One chunk computed with the GIL released: its record for ``SweepStore.append``."""
+
+@final
+class SweepStore:
+    """An out dir filled with chunk records computed elsewhere (the results file of ``coachgym sweep``)."""
+
+    def __new__(
+        cls, out: str | PathLike[str], config: str, resume: bool = False, progress: bool = False
+    ) -> Self: ...
+    def done(self) -> list[tuple[int, int]]: ...
+    def missing(self) -> list[tuple[int, int]]: ...
+    def sessions(self) -> int: ...
+    def append(self, record: bytes) -> tuple[int, int, bool]: ...
+    def finish(self) -> dict[str, Any]: ...
+    def close(self) -> None: ...
+
+def tune_wire_config(
+    config: str | dict[str, Any] | None = None,
+    path: str | PathLike[str] | None = None,
+    task: str | None = None,
+    seed: int | None = None,
+) -> str:
+    """The tune config as sent to workers (JSON), from ``path``, ``config`` or ``task``'s default."""
+
+def tune_searches(config: str) -> list[str]:
+    """The names of the tune config's searches, in order."""
+
+def tune_evaluate(config: str, search: int, x: list[float], threads: int = 1) -> float:
+    """The objective of search ``search`` at ``x`` (one candidate), GIL released."""
+
+def tune_with(
+    config: str,
+    out: str | PathLike[str],
+    evaluate: Any,
+    threads: int = 0,
+    resume: bool = False,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """A whole ``coachgym tune`` whose candidates ``evaluate(search, xs) -> list[float]`` computes."""
