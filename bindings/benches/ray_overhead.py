@@ -70,9 +70,18 @@ def self_cpu() -> float:
 
 
 def same_outputs(a: Path, b: Path) -> list[str]:
-    """Names of the files (but the results file, whose line order is the finishing order) that differ."""
-    names = sorted(p.name for p in a.iterdir() if p.name not in ("results.jsonl", ".lock"))
-    return [n for n in names if a.joinpath(n).read_bytes() != b.joinpath(n).read_bytes()]
+    """Paths (relative to the out dir) of the files that differ or exist in only one of the two, every file
+    of the Parquet dataset included; the JSON-lines results file (lines in finishing order) and the lock are
+    left out."""
+    def files(root: Path) -> set[str]:
+        return {
+            str(p.relative_to(root))
+            for p in root.rglob("*")
+            if p.is_file() and p.name not in ("results.jsonl", ".lock")
+        }
+
+    fa, fb = files(a), files(b)
+    return sorted((fa ^ fb) | {n for n in fa & fb if a.joinpath(n).read_bytes() != b.joinpath(n).read_bytes()})
 
 
 def main() -> int:
