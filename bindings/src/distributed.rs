@@ -41,10 +41,12 @@ pub fn sweep_wire_config(
     Ok(config_to_wire(&c).map_err(Error::from)?)
 }
 
-/// Every chunk of the wire config as `(schedule, chunk, schedule name, first learner, end learner)`,
-/// schedule by schedule.
+/// One chunk as Python sees it: `(schedule, chunk, schedule name, first learner, end learner)`.
+type ChunkRow = (usize, u64, String, u64, u64);
+
+/// Every chunk of the wire config as a [`ChunkRow`], schedule by schedule.
 #[pyfunction]
-pub fn sweep_chunks(config: &str) -> PyResult<Vec<(usize, u64, String, u64, u64)>> {
+pub fn sweep_chunks(config: &str) -> PyResult<Vec<ChunkRow>> {
     let c = config_from_wire(config).map_err(Error::from)?;
     Ok(chunk_ids(&c)
         .into_iter()

@@ -1,5 +1,5 @@
 //! `coachgym reference --theta RAD --velocity M_PER_S --tc S --tf S [--json]`: the closed-form minimum-jerk
-//! reference (Eqs. 6-7) sampled every 1 ms from 0 to t_f inclusive.
+//! reference (VT Eqs. 6-7) sampled every 1 ms from 0 to t_f inclusive.
 
 use clap::Args;
 use coachgym_env::target_hitting::MinJerkReference;

@@ -212,7 +212,7 @@ pub fn run(a: ReproduceArgs) -> crate::Result<()> {
                 w.plateau_m,
                 w.half_way_trials
             );
-            outln!(out, "rebound: back within 10% of the post-rebound level after {} trials (Eq. 1 fit: {:.1})", s.rebound_recovery_trials, s.eq1_fit_recovery_trials);
+            outln!(out, "rebound: back within 10% of the post-rebound level after {} trials (PV Eq. 1 fit: {:.1})", s.rebound_recovery_trials, s.eq1_fit_recovery_trials);
             match s.recovery_to_set2_level_trials {
                 Some(k) => outln!(
                     out,

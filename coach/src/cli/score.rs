@@ -30,7 +30,7 @@ pub struct ScoreArgs {
     #[arg(long, value_name = "M_PER_S", allow_negative_numbers = true,
           value_parser = f64_in(-MAX_SPEED_M_PER_S, MAX_SPEED_M_PER_S, false))]
     pub velocity: f64,
-    /// Time-scale constant c of the ball (Eq. 10), 0.1..10; 1 is the published ball.
+    /// Time-scale constant c of the ball (VT Eq. 10), 0.1..10; 1 is the published ball.
     #[arg(long = "time-scale", value_name = "C", default_value_t = 1.0, value_parser = positive_f64,
           allow_negative_numbers = true)]
     pub time_scale: f64,
@@ -56,7 +56,7 @@ fn target_hitting_score(a: &ScoreArgs) -> crate::Result<()> {
             e => e.into(),
         })?;
     let contact = o.contact();
-    // The velocity on the 10-point curve at this angle, scaled like the ball (Eq. 13), if there is one.
+    // The velocity on the 10-point curve at this angle, scaled like the ball (VT Eq. 13), if there is one.
     let c_d = target_hitting::c_d(&cfg, a.theta)
         .ok()
         .map(|v| v * a.time_scale);

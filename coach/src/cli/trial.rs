@@ -53,7 +53,7 @@ pub struct BallReturnArgs {
     /// Seed of the camera-noise stream.
     #[arg(long, default_value_t = 0, value_parser = whole::<0, { u64::MAX }>, allow_negative_numbers = true)]
     pub seed: u64,
-    /// Assist ratio alpha in [0, 1] (Eq. 15).
+    /// Assist ratio alpha in [0, 1] (PV Eq. 15).
     #[arg(long, value_parser = finite_f64, default_value_t = 0.5, allow_negative_numbers = true)]
     pub alpha: f64,
     /// Time-scale constant c in [0.1, 1] (virtual ball; c < 1 slows it).

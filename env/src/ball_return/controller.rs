@@ -28,15 +28,15 @@ pub struct Measurement {
 /// One tick's output.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Command {
-    /// Force to render on the Touch, N per axis, always finite and within the peak (Eq. 16).
+    /// Force to render on the Touch, N per axis, always finite and within the peak (PV Eq. 16).
     pub force_n: [f64; 2],
     /// The operator's racket command p_r (teleoperation of the measured device position), m.
     pub operator_racket_m: [f64; 2],
-    /// The ideal racket position p_i (Eqs. 12/14), m; `None` before vision starts.
+    /// The ideal racket position p_i (PV Eqs. 12/14), m; `None` before vision starts.
     pub ideal_racket_m: Option<[f64; 2]>,
     /// The ideal stylus position (p_i mapped back to the device), m.
     pub ideal_device_m: Option<[f64; 2]>,
-    /// The guided command p_t (Eq. 15), m; equals p_r when there is no plan.
+    /// The guided command p_t (PV Eq. 15), m; equals p_r when there is no plan.
     pub guided_racket_m: [f64; 2],
     /// The estimator's ball state at this tick, if warmed up.
     pub ball_estimate: Option<BallState>,
@@ -186,11 +186,11 @@ pub struct TickOut {
     pub force_n: [f64; 2],
     /// The operator's racket command p_r, m.
     pub operator_racket_m: [f64; 2],
-    /// The ideal racket position p_i (Eqs. 12/14), m; `None` before vision starts.
+    /// The ideal racket position p_i (PV Eqs. 12/14), m; `None` before vision starts.
     pub ideal_racket_m: Option<[f64; 2]>,
     /// The ideal stylus position, m.
     pub ideal_device_m: Option<[f64; 2]>,
-    /// The guided command p_t (Eq. 15), m.
+    /// The guided command p_t (PV Eq. 15), m.
     pub guided_racket_m: [f64; 2],
     /// The estimator's ball state at this tick, if warmed up.
     pub ball_estimate: Option<BallState>,

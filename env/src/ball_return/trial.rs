@@ -119,7 +119,7 @@ pub struct TrialOutcome {
     pub outcome: Outcome,
     /// The crossing of the racket's level, if the ball got there (for hits and pass-by misses).
     pub contact: Option<ContactReport>,
-    /// Largest per-axis guidance force over the trial, N (Eq. 16 bounds it by the peak).
+    /// Largest per-axis guidance force over the trial, N (PV Eq. 16 bounds it by the peak).
     pub max_force_n: f64,
     /// Largest guidance-force vector norm over the trial, N.
     pub max_force_norm_n: f64,

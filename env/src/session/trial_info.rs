@@ -190,7 +190,7 @@ mod tests {
         });
         assert!(
             slow.velocity_rmse_m_per_s.is_nan(),
-            "Eq. 16 is reported at c = 1 only"
+            "VT Eq. 16 is reported at c = 1 only"
         );
     }
 }

@@ -11,7 +11,7 @@ pub struct Contact {
     pub v_m_per_s: f64,
     /// Ball centre at contact X_b(t_c), m.
     pub ball_m: [f64; 2],
-    /// Ball velocity just after impact in virtual time (Eqs. 3-4, 11), m per virtual s.
+    /// Ball velocity just after impact in virtual time (VT Eqs. 3-4, 11), m per virtual s.
     pub ball_out_m_per_s: [f64; 2],
     /// Distance from the pivot along the racket to the contact point (the paper's aS_y), m.
     pub lever_m: f64,
@@ -20,7 +20,7 @@ pub struct Contact {
 /// How a trial ended. A miss is an outcome, not an error.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Outcome {
-    /// The racket hit the ball and the ball reached the wall `e_p_m` from the target centre (Eq. 5).
+    /// The racket hit the ball and the ball reached the wall `e_p_m` from the target centre (VT Eq. 5).
     Hit {
         /// The contact.
         contact: Contact,
