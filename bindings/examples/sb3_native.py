@@ -1,22 +1,16 @@
-"""stable-baselines3 PPO on coachgym's native vector env (an SB3 ``VecEnv`` adapter, about 40 lines).
-
-    pip install torch --index-url https://download.pytorch.org/whl/cpu   # CPU build, not CUDA
-    pip install stable-baselines3
-    python bindings/examples/sb3_native.py --env-id coachgym/BallReturn-v0 --total-timesteps 200000
+"""A stable-baselines3 ``VecEnv`` over coachgym's native vector env (about 40 lines); used by ``sb3_ppo.py``.
 
 stable-baselines3 steps its own ``VecEnv`` API, so ``NativeVecEnv`` adapts a ``coachgym.CoachVectorEnv``
-(same-step autoreset, unit actions): every sub-environment is stepped in Rust in one call. The settings
-that matter here: ``reward="progress"`` (dense; the default retention reward pays nothing on coached trials,
-so credit must reach back over a whole block), ``gamma=0.99``, and ``n_steps`` a few dozen steps per env.
+(same-step autoreset, unit actions, ``final_obs`` as SB3's ``terminal_observation``): every sub-environment is
+stepped in Rust in one call. Sub-env ``i`` runs population seed ``seeds[i % len(seeds)]``, learners from
+``100000 * (i // len(seeds))`` on (one more each episode). ``sb3_ppo.py`` trains and evaluates PPO on it.
 """
 
 from __future__ import annotations
 
-import argparse
 from typing import Any
 
 import numpy as np
-from stable_baselines3 import PPO
 from stable_baselines3.common.vec_env import VecEnv
 
 import coachgym
@@ -67,20 +61,3 @@ class NativeVecEnv(VecEnv):
     def seed(self, seed: int | None = None) -> list[int | None]:
         return [None] * self.num_envs
 
-
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--env-id", default="coachgym/BallReturn-v0", choices=coachgym.ENV_IDS)
-    ap.add_argument("--total-timesteps", type=int, default=200_000)
-    ap.add_argument("--num-envs", type=int, default=16)
-    ap.add_argument("--reward", default="progress")
-    a = ap.parse_args()
-    venv = NativeVecEnv(a.env_id, a.num_envs, seeds=[1, 2, 3], reward=a.reward)
-    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=256, gamma=0.99, gae_lambda=0.95,
-                learning_rate=3e-4, n_epochs=10, seed=1, verbose=1)
-    model.learn(a.total_timesteps)
-    model.save(f"ppo-{a.env_id.split('/')[1]}")
-
-
-if __name__ == "__main__":
-    main()

@@ -1,0 +1,131 @@
+"""stable-baselines3 PPO on coachgym's native vector env, trained on seeds 1-3 and evaluated on held-out learners.
+
+    pip install torch stable-baselines3      # see bindings/README.md for the install routes
+    OMP_NUM_THREADS=1 python bindings/examples/sb3_ppo.py --env-id coachgym/BallReturn-v0 --total-timesteps 200000
+
+Training runs the README's recipe: ``NativeVecEnv`` (``sb3_native.py``, next to this file) with 16 sub-envs on
+learners of population seeds 1, 2 and 3, ``reward="progress"``, and PPO with ``n_steps=64``, ``batch_size=256``,
+``gamma=0.99``, ``gae_lambda=0.95``, ``n_epochs=10``, ``learning_rate=3e-4`` (stable-baselines3's defaults
+otherwise). The evaluation is held out: learners ``0..eval_learners`` of ``--eval-seed`` (default 11), one
+episode each, the policy's mean action against no help ``(alpha, c) = (0, 1)``, the constant ``(0.5, 1)`` (the
+PV paper's method) and the untrained network, on the same learners. Each comparison is
+``coachgym.paired`` on the per-learner progress returns (PPO minus other): since the progress return is
+``(P_0 - retention) / error_ref`` with ``P_0`` fixed per learner, a positive difference is a retention gain in
+units of ``error_ref``. Prints one JSON line with the result.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import math
+import time
+from typing import Any
+
+import numpy as np
+import torch
+from sb3_native import NativeVecEnv
+from stable_baselines3 import PPO
+from stable_baselines3.common.vec_env import VecMonitor
+
+import coachgym
+
+
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--env-id", default="coachgym/BallReturn-v0", choices=coachgym.ENV_IDS)
+    p.add_argument("--total-timesteps", type=int, default=200_000)
+    p.add_argument("--seed", type=int, default=1, help="seed of the network's initialisation and sampling")
+    p.add_argument("--num-envs", type=int, default=16)
+    p.add_argument("--gamma", type=float, default=0.99)
+    p.add_argument("--learning-rate", type=float, default=3e-4)
+    p.add_argument("--n-epochs", type=int, default=10)
+    p.add_argument("--log-std-init", type=float, default=0.0, help="initial log std of the Gaussian policy")
+    p.add_argument("--threads", type=int, default=1, help="torch and env threads (0: env uses one per core)")
+    p.add_argument("--eval-seed", type=int, default=11, help="held-out population seed (never 1-3)")
+    p.add_argument("--eval-learners", type=int, default=64)
+    p.add_argument("--val-learners", type=int, default=48,
+                   help="in-sample validation on learners 50000.. of seed 1 (unused in training; 0: skip)")
+    p.add_argument("--save", default=None, help="where to save the trained model (default: not saved)")
+    return p.parse_args(argv)
+
+
+def returns(env_id: str, policy: Any, seed: int, learners: int, threads: int, first: int = 0) -> np.ndarray:
+    """Progress return of ``policy(obs) -> unit actions`` on learners ``first..first + learners`` of ``seed``,
+    one episode each."""
+    cls = coachgym.BallReturnVectorEnv if "BallReturn" in env_id else coachgym.TargetHittingVectorEnv
+    envs = cls(learners, unit_actions=True, reward="progress", threads=threads)
+    obs, _ = envs.reset(seed=[seed] * learners, options={"learner": list(range(first, first + learners))})
+    total, done = np.zeros(learners), np.zeros(learners, bool)
+    while not done.all():
+        obs, r, term, trunc, _ = envs.step(np.asarray(policy(obs), np.float64))
+        total += np.where(done, 0.0, r)
+        done |= term | trunc
+    envs.close()
+    return total
+
+
+def constant(env_id: str, alpha: float, c: float = 1.0) -> Any:
+    """The constant schedule ``(alpha, c)`` as unit actions (``alpha = 0, c = 1``: no help)."""
+    cls = coachgym.BallReturnVectorEnv if "BallReturn" in env_id else coachgym.TargetHittingVectorEnv
+    lo, hi = cls(1).core.c_range
+    unit = [2.0 * alpha - 1.0, 2.0 * (c - lo) / (hi - lo) - 1.0]
+    return lambda obs: np.tile(unit, (obs.shape[0], 1))
+
+
+def compare(x: np.ndarray, y: np.ndarray) -> dict[str, Any]:
+    """``coachgym.paired(x, y)`` with the standard error of the mean difference (``mean / (d_z sqrt(n))``)."""
+    r = coachgym.paired(x.tolist(), y.tolist())
+    se = abs(r["mean_diff"] / (r["cohen_dz"] * math.sqrt(r["n"])))
+    return {"mean_diff": r["mean_diff"], "se": se, "lower": r["lower"], "upper": r["upper"], "p": r["p"],
+            "better_for": r["x_higher"], "n": r["n"]}
+
+
+def main(args: argparse.Namespace) -> dict[str, Any]:
+    if args.eval_seed in (1, 2, 3):
+        raise SystemExit("sb3_ppo: --eval-seed must be held out (not a training seed 1-3)")
+    torch.set_num_threads(max(1, args.threads))
+    start = time.time()
+    venv = VecMonitor(NativeVecEnv(args.env_id, args.num_envs, seeds=[1, 2, 3], reward="progress",
+                                    threads=args.threads))
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=256, gamma=args.gamma, gae_lambda=0.95,
+                learning_rate=args.learning_rate, n_epochs=args.n_epochs, seed=args.seed, verbose=0,
+                policy_kwargs={"log_std_init": args.log_std_init})
+    initial = copy.deepcopy(model.policy)
+    model.learn(args.total_timesteps)
+    train_s = time.time() - start
+    ep = [e["r"] for e in model.ep_info_buffer]
+
+    def net(policy: Any) -> Any:
+        return lambda obs: policy.predict(obs, deterministic=True)[0]
+
+    e, s, m, t = args.env_id, args.eval_seed, args.eval_learners, args.threads
+    ppo = returns(e, net(model.policy), s, m, t)
+    none, half, init = (returns(e, p, s, m, t) for p in (constant(e, 0.0), constant(e, 0.5), net(initial)))
+    val = None
+    if args.val_learners:
+        v = [returns(e, p, 1, args.val_learners, t, 50_000) for p in (net(model.policy), constant(e, 0.0),
+                                                                     constant(e, 0.5))]
+        val = {"vs_no_help": compare(v[0], v[1]), "vs_constant_0.5": compare(v[0], v[2])}
+    # The policy's mean alpha on the held-out learners' first observations (0: no help, 1: full help).
+    envs = NativeVecEnv(e, m, seeds=[s], threads=t)
+    alpha = float(np.mean((net(model.policy)(envs.reset())[:, 0] + 1) / 2))
+    if args.save:
+        model.save(args.save)
+    return {
+        "env_id": e, "timesteps": model.num_timesteps, "train_seconds": round(train_s, 1),
+        "train_return_last100": float(np.mean(ep)) if ep else None,
+        "eval_seed": s, "eval_learners": m,
+        "return_ppo": float(ppo.mean()), "return_no_help": float(none.mean()),
+        "return_constant_0.5": float(half.mean()), "return_initial_net": float(init.mean()),
+        "vs_no_help": compare(ppo, none), "vs_constant_0.5": compare(ppo, half),
+        "vs_initial_net": compare(ppo, init), "alpha_at_reset": alpha,
+        "validation_seed_1": val,
+        "settings": {k: v for k, v in vars(args).items() if k not in ("env_id", "save")},
+        "seconds": round(time.time() - start, 1),
+    }
+
+
+if __name__ == "__main__":
+    print(json.dumps(main(parse_args())))
