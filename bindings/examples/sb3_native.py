@@ -22,13 +22,15 @@ class NativeVecEnv(VecEnv):
     def __init__(self, env_id: str, num_envs: int, seeds: list[int], **kwargs: Any) -> None:
         cls = coachgym.BallReturnVectorEnv if "BallReturn" in env_id else coachgym.TargetHittingVectorEnv
         self.envs = cls(num_envs, unit_actions=True, autoreset_mode="SameStep", **kwargs)
-        self._seeds = [seeds[i % len(seeds)] for i in range(num_envs)]
-        self._learners = [100_000 * (i // len(seeds)) for i in range(num_envs)]
+        # Not ``_seeds``: SB3's ``VecEnv.__init__`` sets that to ``[None, ...]``, which would reset each sub-env
+        # to a fresh random population instead of ``seeds``.
+        self._population_seeds = [seeds[i % len(seeds)] for i in range(num_envs)]
+        self._first_learners = [100_000 * (i // len(seeds)) for i in range(num_envs)]
         self._actions = np.zeros((num_envs, 2))
         super().__init__(num_envs, self.envs.single_observation_space, self.envs.single_action_space)
 
     def reset(self) -> np.ndarray:
-        obs, _ = self.envs.reset(seed=self._seeds, options={"learner": self._learners})
+        obs, _ = self.envs.reset(seed=self._population_seeds, options={"learner": self._first_learners})
         return obs
 
     def step_async(self, actions: np.ndarray) -> None:

@@ -94,6 +94,8 @@ def main(args: argparse.Namespace) -> dict[str, Any]:
                 policy_kwargs={"log_std_init": args.log_std_init})
     initial = copy.deepcopy(model.policy)
     model.learn(args.total_timesteps)
+    trained_on = {seed for seed, _ in venv.venv.envs.learners()}
+    assert trained_on <= {1, 2, 3}, f"sb3_ppo: trained on population seeds {trained_on}, not 1-3"
     train_s = time.time() - start
     ep = [e["r"] for e in model.ep_info_buffer]
 
