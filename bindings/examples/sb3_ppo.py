@@ -11,7 +11,13 @@ episode each, the policy's mean action against no help ``(alpha, c) = (0, 1)``, 
 PV paper's method) and the untrained network, on the same learners. Each comparison is
 ``coachgym.paired`` on the per-learner progress returns (PPO minus other): since the progress return is
 ``(P_0 - retention) / error_ref`` with ``P_0`` fixed per learner, a positive difference is a retention gain in
-units of ``error_ref``. Prints one JSON line with the result.
+units of ``error_ref``. ``--val-learners`` adds an in-sample validation (learners 50000.. of seed 1, never
+trained on), for choosing settings without looking at the held-out seed. Training is reproducible: the same
+arguments give the same network (torch on one thread). Prints one JSON line with the result; the figures
+measured with it, and the settings chosen by the validation, are in bindings/README.md:
+
+    python bindings/examples/sb3_ppo.py --env-id coachgym/TargetHitting-v0 --log-std-init -0.5
+    python bindings/examples/sb3_ppo.py --env-id coachgym/BallReturn-v0 --gamma 0.9 --learning-rate 1e-4 --n-epochs 4
 """
 
 from __future__ import annotations
@@ -110,9 +116,6 @@ def main(args: argparse.Namespace) -> dict[str, Any]:
         v = [returns(e, p, 1, args.val_learners, t, 50_000) for p in (net(model.policy), constant(e, 0.0),
                                                                      constant(e, 0.5))]
         val = {"vs_no_help": compare(v[0], v[1]), "vs_constant_0.5": compare(v[0], v[2])}
-    # The policy's mean alpha on the held-out learners' first observations (0: no help, 1: full help).
-    envs = NativeVecEnv(e, m, seeds=[s], threads=t)
-    alpha = float(np.mean((net(model.policy)(envs.reset())[:, 0] + 1) / 2))
     if args.save:
         model.save(args.save)
     return {
@@ -122,7 +125,7 @@ def main(args: argparse.Namespace) -> dict[str, Any]:
         "return_ppo": float(ppo.mean()), "return_no_help": float(none.mean()),
         "return_constant_0.5": float(half.mean()), "return_initial_net": float(init.mean()),
         "vs_no_help": compare(ppo, none), "vs_constant_0.5": compare(ppo, half),
-        "vs_initial_net": compare(ppo, init), "alpha_at_reset": alpha,
+        "vs_initial_net": compare(ppo, init),
         "validation_seed_1": val,
         "settings": {k: v for k, v in vars(args).items() if k not in ("env_id", "save")},
         "seconds": round(time.time() - start, 1),
