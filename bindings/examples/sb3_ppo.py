@@ -81,7 +81,10 @@ def constant(env_id: str, alpha: float, c: float = 1.0) -> Any:
 
 
 def compare(x: np.ndarray, y: np.ndarray) -> dict[str, Any]:
-    """``coachgym.paired(x, y)`` with the standard error of the mean difference (``mean / (d_z sqrt(n))``)."""
+    """``coachgym.paired(x, y)`` with the standard error of the mean difference (``mean / (d_z sqrt(n))``); a
+    policy that acts exactly like the other one on every learner (e.g. an alpha clipped to 0) ties."""
+    if np.array_equal(x, y):
+        return {"mean_diff": 0.0, "se": 0.0, "lower": 0.0, "upper": 0.0, "p": 1.0, "better_for": 0, "n": len(x)}
     r = coachgym.paired(x.tolist(), y.tolist())
     se = abs(r["mean_diff"] / (r["cohen_dz"] * math.sqrt(r["n"])))
     return {"mean_diff": r["mean_diff"], "se": se, "lower": r["lower"], "upper": r["upper"], "p": r["p"],
