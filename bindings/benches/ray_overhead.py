@@ -1,20 +1,22 @@
 """Ray's overhead against local rayon on the same cores, at the config's own chunk size (not a timed test).
 
-    python bindings/benches/ray_overhead.py [--config FILE] [--cpus 2] [--coachgym target/release/coachgym] [--kill]
+    python bindings/benches/ray_overhead.py [--config FILE] [--cpus 2] [--coachgym target/release/coachgym]
+        [--repeat 5] [--kill]
 
-Runs the sweep (default: the embedded default config, 16 schedules x 100 learners, chunk 10) twice on the same
-machine: locally with ``coachgym sweep --threads CPUS`` (rayon), and with ``coachgym.distributed.sweep`` on a
+Runs the sweep (default: the embedded default config, 15 schedules x 100 learners, chunk 50) on the same
+machine, locally with ``coachgym sweep --threads CPUS`` (rayon) and with ``coachgym.distributed.sweep`` on a
 Ray cluster it starts of CPUS nodes with one CPU each, on loopback addresses 127.0.0.2, 127.0.0.3, ... (the
-driver in this process, connected before the clock starts, workers warmed up by a small sweep). Build both
-from the same tree and profile: ``cargo build --release -p coachgym-coach`` for the CLI and ``maturin build
---release -m bindings/Cargo.toml`` installed in this Python for the workers.
+driver in this process, connected before the clock starts, workers warmed up by a small sweep), ``--repeat``
+times each, alternating (the CLI, then the cluster), so that a slow spell of the machine falls on both; the
+cluster is started once. Build both from the same tree: ``cargo build --release -p coachgym-coach`` for the
+CLI and ``maturin build --release -m bindings/Cargo.toml`` installed in this Python for the workers.
 
-Measured for each: wall time (learners per second) and CPU seconds. The CPU seconds are what a loaded machine
-does not distort much: for the local run the CLI's (``RUSAGE_CHILDREN``), for Ray the driver's (this process,
+Measured for each run: wall time and CPU seconds. The CPU seconds are what a loaded machine does not distort
+much: for the local run the CLI's (``RUSAGE_CHILDREN``), for Ray the driver's (this process,
 ``RUSAGE_SELF``) plus every process of the cluster (its GCS, raylets, workers and their reaped children, from
 ``/proc``). Overhead = Ray / local - 1, for both. It checks that both give the same summary, tables and plots
 byte for byte; with ``--kill`` it runs Ray once more with one worker killed mid-sweep and checks that too.
-Prints one JSON object.
+Prints one JSON object: every pair, and the median and largest overheads.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ import resource
 import shutil
 import signal
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -64,6 +67,19 @@ def tree_cpu(tag: str) -> dict[int, float]:
     return {pid: stat[pid][1] for pid in keep}
 
 
+def by_process(before: dict[int, float], after: dict[int, float]) -> dict[str, float]:
+    """CPU seconds spent between two :func:`tree_cpu` snapshots, summed by process name (``/proc/PID/comm``:
+    ``gcs_server``, ``raylet``, ``ray::_chunk`` for the workers, ...)."""
+    out: dict[str, float] = {}
+    for pid, v in after.items():
+        try:
+            name = Path(f"/proc/{pid}/comm").read_text().strip()
+        except OSError:
+            name = "exited"
+        out[name] = out.get(name, 0.0) + v - before.get(pid, 0.0)
+    return {k: round(v, 2) for k, v in sorted(out.items(), key=lambda kv: -kv[1])}
+
+
 def self_cpu() -> float:
     r = resource.getrusage(resource.RUSAGE_SELF)
     return r.ru_utime + r.ru_stime
@@ -84,13 +100,39 @@ def same_outputs(a: Path, b: Path) -> list[str]:
     return sorted((fa ^ fb) | {n for n in fa & fb if a.joinpath(n).read_bytes() != b.joinpath(n).read_bytes()})
 
 
+def local_run(cli: str, config: list[str], cpus: int, out: Path) -> dict:
+    """One sweep on the CLI's rayon pool: wall and CPU seconds (``RUSAGE_CHILDREN``)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.monotonic()
+    subprocess.run([cli, "sweep", *config, "--threads", str(cpus), "--out", str(out)],
+                   check=True, stdout=subprocess.DEVNULL, timeout=3600)
+    wall = time.monotonic() - t
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return {"wall_s": wall, "cpu_s": after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime}
+
+
+def ray_run(dist, config: str | None, temp: str, out: Path) -> dict:
+    """One sweep on the cluster: wall, and CPU seconds of the driver and of every cluster process."""
+    cluster0, driver0 = tree_cpu(temp), self_cpu()
+    t = time.monotonic()
+    dist.sweep(config, out, progress=False)
+    wall = time.monotonic() - t
+    cluster1, driver1 = tree_cpu(temp), self_cpu()
+    cluster = sum(v - cluster0.get(pid, 0.0) for pid, v in cluster1.items())
+    return {"wall_s": wall, "cpu_s": cluster + driver1 - driver0, "driver_cpu_s": driver1 - driver0,
+            "cluster_cpu_s_by_process": by_process(cluster0, cluster1)}
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--config", help="sweep config (default: the embedded default)")
     ap.add_argument("--cpus", type=int, default=2, help="cores: local threads, and Ray nodes of one CPU")
     ap.add_argument("--coachgym", default=str(ROOT / "target/release/coachgym"), help="the coachgym CLI")
+    ap.add_argument("--repeat", type=int, default=5, help="pairs of runs (local, then Ray), alternating")
     ap.add_argument("--kill", action="store_true", help="one more Ray run with a worker killed mid-sweep")
     a = ap.parse_args()
+    if a.repeat < 1:
+        ap.error(f"--repeat must be at least 1, got {a.repeat}")
     import ray
 
     import coachgym
@@ -103,19 +145,7 @@ def main() -> int:
     result: dict = {"coachgym": coachgym.__version__, "wheel": coachgym.__file__, "cli": a.coachgym}
     result["load_average_before"] = os.getloadavg()
     try:
-        # Local: the CLI on rayon.
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t = time.monotonic()
-        subprocess.run([a.coachgym, "sweep", *config, "--threads", str(a.cpus), "--out", str(work / "local")],
-                       check=True, stdout=subprocess.DEVNULL, timeout=3600)
-        wall = time.monotonic() - t
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        summary = json.loads((work / "local/summary.json").read_text())
-        learners = summary["learners"] * len(summary["schedules"])
-        cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
-        result["learners"] = learners
-        result["local"] = {"wall_s": wall, "cpu_s": cpu, "learners_per_s": learners / wall}
-
+        summary_of = lambda d: json.loads((d / "summary.json").read_text())  # noqa: E731
         # Ray: CPUS nodes of one CPU on loopback.
         with socket.socket() as s:
             s.bind(("127.0.0.2", 0))
@@ -132,32 +162,36 @@ def main() -> int:
             ray.init(address=f"127.0.0.2:{port}", _node_ip_address="127.0.0.2", log_to_driver=False)
             small = ROOT / "coach/tests/sweep_small.toml"
             dist.sweep(str(small), work / "warm-up", progress=False)  # workers started, modules imported
-            cluster0, driver0 = tree_cpu(temp), self_cpu()
-            t = time.monotonic()
-            dist.sweep(a.config, work / "ray", progress=False)
-            wall = time.monotonic() - t
-            cluster1, driver1 = tree_cpu(temp), self_cpu()
-            cluster = sum(v - cluster0.get(pid, 0.0) for pid, v in cluster1.items())
-            result["ray"] = {
-                "nodes": a.cpus, "wall_s": wall, "cpu_s": cluster + driver1 - driver0,
-                "driver_cpu_s": driver1 - driver0, "learners_per_s": learners / wall,
-            }
-            result["differ"] = same_outputs(work / "local", work / "ray")
+            runs = []
+            for r in range(a.repeat):
+                local = local_run(a.coachgym, config, a.cpus, work / f"local-{r}")
+                remote = ray_run(dist, a.config, temp, work / f"ray-{r}")
+                runs.append({"local": local, "ray": remote,
+                             "overhead_wall": remote["wall_s"] / local["wall_s"] - 1,
+                             "overhead_cpu": remote["cpu_s"] / local["cpu_s"] - 1,
+                             "differ": same_outputs(work / f"local-{r}", work / f"ray-{r}")})
+                shutil.rmtree(work / f"ray-{r}")
+                if r:
+                    shutil.rmtree(work / f"local-{r}")
+            summary = summary_of(work / "local-0")
+            result["learners"] = summary["learners"] * len(summary["schedules"])
+            result["runs"] = runs
             if a.kill:
                 os.environ[dist.KILL_ONCE_ENV] = str(work / "killed")
                 dist.sweep(a.config, work / "ray-killed", progress=False)
                 del os.environ[dist.KILL_ONCE_ENV]
                 result["killed_worker_pid"] = int((work / "killed").read_text())
-                result["differ_after_kill"] = same_outputs(work / "local", work / "ray-killed")
+                result["differ_after_kill"] = same_outputs(work / "local-0", work / "ray-killed")
         finally:
             ray.shutdown()
             subprocess.run([ray_bin, "stop", "--force"], env=env, timeout=120, capture_output=True)
             for pid in tree_cpu(temp):
                 os.kill(pid, signal.SIGKILL)
             shutil.rmtree(temp, ignore_errors=True)
-        local, remote = result["local"], result["ray"]
-        result["overhead_wall"] = remote["wall_s"] / local["wall_s"] - 1
-        result["overhead_cpu"] = remote["cpu_s"] / local["cpu_s"] - 1
+        for k in ("overhead_wall", "overhead_cpu"):
+            result[f"median_{k}"] = statistics.median(r[k] for r in runs)
+            result[f"max_{k}"] = max(r[k] for r in runs)
+        result["differ"] = sorted({f for r in runs for f in r["differ"]})
         result["load_average_after"] = os.getloadavg()
     finally:
         shutil.rmtree(work, ignore_errors=True)

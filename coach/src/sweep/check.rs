@@ -19,8 +19,8 @@ pub const MAX_SCHEDULES: usize = 256;
 /// 220 500.
 pub const MAX_LEARNER_TRIALS: u64 = 1_000_000_000;
 
-/// Most learner-trials on one line of the results file (`chunk x` a protocol's trials): 1 million, about
-/// 100 MB of JSON, which the writer builds and `--resume` reads back whole.
+/// Most learner-trials in one chunk (`chunk x` a protocol's trials): 1 million, about 100 MB of JSON lines or
+/// 10 MB of Parquet, which the writer builds and `--resume` reads back whole.
 pub const MAX_CHUNK_TRIALS: u64 = 1_000_000;
 
 /// An env error after its key: the reason of an `Invalid` on that key, else the whole message.

@@ -109,7 +109,8 @@ pub struct SweepConfig {
     /// Learners per schedule, `[2, 1e6]`. Default 64.
     #[serde(default = "default_learners")]
     pub learners: u64,
-    /// Learners per line of the results file (the unit of work saved at once), `[1, 1e6]`. Default 8. Part of
+    /// Learners per chunk, the unit of work saved at once (one Parquet file, or one line with `--format jsonl`)
+    /// and of one Ray task, `[1, 1e6]`. Default 50: enough work that a task's fixed cost stays small. Part of
     /// the results' identity for `--resume`, but not of the numbers.
     #[serde(default = "default_chunk")]
     pub chunk: u64,
@@ -127,7 +128,7 @@ fn default_learners() -> u64 {
     64
 }
 fn default_chunk() -> u64 {
-    8
+    50
 }
 fn default_level() -> f64 {
     0.95
@@ -210,7 +211,7 @@ impl SweepConfig {
         Ok(c)
     }
 
-    /// Number of results-file chunks per schedule.
+    /// Number of chunks (saved results files) per schedule.
     pub fn chunks(&self) -> u64 {
         self.learners.div_ceil(self.chunk)
     }
