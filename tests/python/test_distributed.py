@@ -146,6 +146,15 @@ def test_a_worker_killed_mid_sweep_leaves_the_results_unchanged(cluster, local_s
     assert_same_sweep(local_sweep, out)
 
 
+# `python -m coachgym.distributed` with Python's own Ctrl-C handler, as a terminal starts it. A background job of
+# a non-interactive shell (as CI may run this suite) starts with SIGINT ignored, and Python keeps an inherited
+# SIG_IGN, so without this the driver would never see the test's Ctrl-C.
+DRIVER_WITH_CTRL_C = (
+    "import runpy, signal; signal.signal(signal.SIGINT, signal.default_int_handler); "
+    "runpy.run_module('coachgym.distributed', run_name='__main__', alter_sys=True)"
+)
+
+
 def interrupt_after(proc: subprocess.Popen[str], out: Path, chunks: int) -> tuple[int, str]:
     """Waits until ``chunks`` chunks are saved in ``out``, sends Ctrl-C, returns (exit code, stderr)."""
     deadline = time.monotonic() + TIMEOUT
@@ -162,7 +171,7 @@ def test_ctrl_c_keeps_the_saved_chunks_and_coachgym_sweep_resumes_them(cluster, 
     address, env = cluster
     out = tmp_path / "ray"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "coachgym.distributed", "sweep", "--config", str(SWEEP), "--out", str(out),
+        [sys.executable, "-c", DRIVER_WITH_CTRL_C, "sweep", "--config", str(SWEEP), "--out", str(out),
          "--address", address, "--node-ip-address", HEAD],
         env={**env, "COACHGYM_SWEEP_HOLD_AFTER": "3"}, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
