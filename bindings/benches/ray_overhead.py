@@ -145,7 +145,6 @@ def main() -> int:
     result: dict = {"coachgym": coachgym.__version__, "wheel": coachgym.__file__, "cli": a.coachgym}
     result["load_average_before"] = os.getloadavg()
     try:
-        summary_of = lambda d: json.loads((d / "summary.json").read_text())  # noqa: E731
         # Ray: CPUS nodes of one CPU on loopback.
         with socket.socket() as s:
             s.bind(("127.0.0.2", 0))
@@ -173,7 +172,7 @@ def main() -> int:
                 shutil.rmtree(work / f"ray-{r}")
                 if r:
                     shutil.rmtree(work / f"local-{r}")
-            summary = summary_of(work / "local-0")
+            summary = json.loads((work / "local-0/summary.json").read_text())
             result["learners"] = summary["learners"] * len(summary["schedules"])
             result["runs"] = runs
             if a.kill:
