@@ -174,8 +174,26 @@ pub fn by_thirds(
     thirds
 }
 
-/// The plain verdict: what the tuned schedule beats, and what it does not, on the held-out learners.
-pub fn verdict(cs: &[Comparison], test_seed: u64, learners: u64) -> String {
+/// Why a comparison whose two criteria disagree is no detectable difference: the interval of the mean
+/// difference and the signed-rank test (on the learners' ranks, so on the typical learner) must agree.
+fn split_criteria(c: &Comparison, level: f64) -> &'static str {
+    let significant = c.p_bonferroni < 1.0 - level;
+    let excludes_0 = c.diff_ci_m[1] < 0.0 || c.diff_ci_m[0] > 0.0;
+    match (c.verdict.as_str(), significant, excludes_0) {
+        ("no detectable difference", false, true) => {
+            "; the interval of the mean excludes 0, but the signed-rank test is not significant: the \
+             gain is not consistent across learners, a few of them carry the mean"
+        }
+        ("no detectable difference", true, false) => {
+            "; the signed-rank test finds a shift, but the interval of the mean difference includes 0"
+        }
+        _ => "",
+    }
+}
+
+/// The plain verdict: what the tuned schedule beats, and what it does not, on the held-out learners
+/// (`level`: the intervals' confidence level, whose complement the Bonferroni p is held to).
+pub fn verdict(cs: &[Comparison], test_seed: u64, learners: u64, level: f64) -> String {
     let mm = |c: &Comparison| {
         let p = if c.p_bonferroni < 1e-3 {
             format!("{:.1e}", c.p_bonferroni)
@@ -206,7 +224,13 @@ pub fn verdict(cs: &[Comparison], test_seed: u64, learners: u64) -> String {
             "worse" => "retains WORSE than",
             _ => "does NOT beat",
         };
-        parts.push(format!("{what} {} ({}: {})", c.role, c.baseline, mm(c)));
+        parts.push(format!(
+            "{what} {} ({}: {}{})",
+            c.role,
+            c.baseline,
+            mm(c),
+            split_criteria(c, level)
+        ));
     }
     let beaten = cs.iter().filter(|c| c.verdict == "better").count();
     let head = if beaten == cs.len() {
@@ -240,13 +264,13 @@ mod tests {
         let cs = overall(&better, &arms, 0.95);
         assert_eq!(cs[0].verdict, "better");
         assert_eq!(cs[0].tuned_better_for, 30);
-        assert!(verdict(&cs, 11, 30).starts_with("The tuned schedule beats every baseline"));
+        assert!(verdict(&cs, 11, 30, 0.95).starts_with("The tuned schedule beats every baseline"));
         assert!(
-            verdict(&same, 11, 30).contains("IDENTICAL to no help"),
+            verdict(&same, 11, 30, 0.95).contains("IDENTICAL to no help"),
             "{}",
-            verdict(&same, 11, 30)
+            verdict(&same, 11, 30, 0.95)
         );
-        assert!(verdict(&same, 11, 30).starts_with("The tuned schedule beats NO baseline"));
+        assert!(verdict(&same, 11, 30, 0.95).starts_with("The tuned schedule beats NO baseline"));
         let skill: Vec<Option<f64>> = (0..30).map(|l| Some(l as f64)).collect();
         let t = by_thirds(&better, &arms, &skill, 0.95);
         assert_eq!(
@@ -260,5 +284,40 @@ mod tests {
         assert!(t
             .iter()
             .all(|t| t.comparisons[0].p_bonferroni >= t.comparisons[0].p));
+    }
+
+    /// A mean carried by a few learners (most are slightly worse) is not called better, and the report says
+    /// which criterion failed.
+    #[test]
+    fn a_mean_carried_by_a_few_learners_is_no_detectable_difference_and_says_why() {
+        let base: Vec<Option<f64>> = (0..40).map(|l| Some(0.2 + 0.001 * l as f64)).collect();
+        let tuned: Vec<Option<f64>> = base
+            .iter()
+            .enumerate()
+            .map(|(l, b)| {
+                b.map(|v| {
+                    if l % 4 == 0 {
+                        v - 0.02
+                    } else {
+                        v + 0.001 * (1 + l % 3) as f64
+                    }
+                })
+            })
+            .collect();
+        let arms = [Arm {
+            name: "none",
+            role: "no help",
+            plateau: &base,
+        }];
+        let cs = overall(&tuned, &arms, 0.95);
+        assert!(cs[0].diff_ci_m[1] < 0.0, "{:?}", cs[0].diff_ci_m);
+        assert!(cs[0].p_bonferroni >= 0.05, "{}", cs[0].p_bonferroni);
+        assert_eq!(cs[0].verdict, "no detectable difference");
+        let text = verdict(&cs, 11, 40, 0.95);
+        assert!(text.contains("does NOT beat no help"), "{text}");
+        assert!(
+            text.contains("signed-rank test is not significant"),
+            "{text}"
+        );
     }
 }

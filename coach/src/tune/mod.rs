@@ -322,7 +322,7 @@ pub fn run(c: &TuneConfig, o: &TuneOptions<'_>) -> Result<TuneReport> {
     let comparisons = compare::overall(tuned_plateau, &others, c.level);
     let skill = &values[1].1.segment_means[0];
     let thirds = compare::by_thirds(tuned_plateau, &others, skill, c.level);
-    let verdict = compare::verdict(&comparisons, test_seed, c.test.learners);
+    let verdict = compare::verdict(&comparisons, test_seed, c.test.learners, c.level);
     let test_lines: Vec<TestLine> = arms
         .iter()
         .zip(&values)
