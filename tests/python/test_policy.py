@@ -139,7 +139,9 @@ def test_sweep_returns_arrays_matching_rollouts_and_a_summary(tmp_path):
     assert half["error_m"].shape == (4, SHORT_LEN) and half["learner"].tolist() == [0, 1, 2, 3]
     f = coachgym.PolicyFile("ball-return", "half", {"kind": "constant", "alpha": 0.5, "c": 1.0})
     r = coachgym.rollouts(f, 4, seed=3, protocol=SHORT)
-    np.testing.assert_array_equal(half["error_m"], r["error_m"])
+    # A sweep keeps measured values in single precision (coach/src/sweep/record.rs), the reward exactly.
+    np.testing.assert_array_equal(half["error_m"], r["error_m"].astype(np.float32).astype(np.float64))
+    assert not np.array_equal(half["error_m"], r["error_m"], equal_nan=True), "rounded, so not the doubles"
     np.testing.assert_array_equal(half["total_reward"], r["total_reward"])
     names = {row["name"] for row in result["summary"]["schedules"]}
     assert names == {"none", "half"}

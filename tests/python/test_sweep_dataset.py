@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pyarrow as pa
 import pyarrow.dataset as ds
 import pyarrow.parquet as pq
 from conftest import SHORT_LEN
@@ -42,8 +43,12 @@ def test_pyarrow_reads_every_learner_and_trial_of_the_dataset(tmp_path):
     error = np.array([np.nan if r["error_m"] is None else r["error_m"] for r in none]).reshape(5, SHORT_LEN)
     np.testing.assert_array_equal(error, arrays["error_m"])
     np.testing.assert_array_equal([r["session_total_reward"] for r in none][::SHORT_LEN], arrays["total_reward"])
+    # Measured values in single precision (the sweep's own numbers are those, widened), knobs as doubles.
+    types = {f.name: f.type for f in table.schema}
+    assert types["error_m"] == types["score"] == types["timing_error_s"] == pa.float32()
+    assert types["alpha"] == types["c"] == types["session_total_reward"] == pa.float64()
     meta = pq.read_metadata(tmp_path / "results" / files[0]).metadata
-    assert meta[b"coachgym.format"] == b"coachgym-sweep-dataset" and meta[b"coachgym.version"] == b"1"
+    assert meta[b"coachgym.format"] == b"coachgym-sweep-dataset" and meta[b"coachgym.version"] == b"2"
     assert b'"seed":5' in meta[b"coachgym.config"]
 
 

@@ -20,7 +20,7 @@ pub const MAX_SCHEDULES: usize = 256;
 pub const MAX_LEARNER_TRIALS: u64 = 1_000_000_000;
 
 /// Most learner-trials in one chunk (`chunk x` a protocol's trials): 1 million, about 100 MB of JSON lines or
-/// 30 MB of Parquet (ball return), which the writer builds and `--resume` reads back whole.
+/// 15 MB of Parquet (ball return), which the writer builds and `--resume` reads back whole.
 pub const MAX_CHUNK_TRIALS: u64 = 1_000_000;
 
 /// An env error after its key: the reason of an `Invalid` on that key, else the whole message.

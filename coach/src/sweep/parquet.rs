@@ -4,7 +4,8 @@
 //! Columns: `schedule` (name), `learner`, `trial` (from 0), `kind` (`unassisted`, `coached`, `test`),
 //! `error_m` (null for a miss), `score`, `alpha`, `c`, `skill_0`, `skill_1`, `timing_error_s`,
 //! `velocity_rmse_m_per_s` (null where not measured), and per session, repeated on each of its rows,
-//! `session_total_reward` and `session_ticks`. Floats are stored exactly (byte-stream-split doubles), so a
+//! `session_total_reward` and `session_ticks`. Measured values are single-precision floats (a
+//! `LearnerRecord` holds them rounded to `f32`), the knobs and reward doubles, all byte-stream-split, so a
 //! chunk read back equals the chunk written bit for bit.
 
 use super::config::SweepConfig;
@@ -12,7 +13,7 @@ use super::record::LearnerRecord;
 use super::store::Chunk;
 use crate::{Error, Result};
 use parquet::basic::{Compression, Encoding, ZstdLevel};
-use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int32Type, Int64Type};
+use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, FloatType, Int32Type, Int64Type};
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 use parquet::file::reader::{ChunkReader, FileReader};
@@ -24,26 +25,27 @@ use std::sync::Arc;
 /// The `coachgym.format` metadata value of every file of a sweep's dataset.
 pub const FORMAT: &str = "coachgym-sweep-dataset";
 /// The `coachgym.version` this build writes and reads.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 const SCHEMA: &str = "message coachgym_sweep {
   required binary schedule (STRING);
   required int64 learner;
   required int32 trial;
   required binary kind (STRING);
-  optional double error_m;
-  required double score;
+  optional float error_m;
+  required float score;
   required double alpha;
   required double c;
-  optional double skill_0;
-  optional double skill_1;
-  optional double timing_error_s;
-  optional double velocity_rmse_m_per_s;
+  optional float skill_0;
+  optional float skill_1;
+  optional float timing_error_s;
+  optional float velocity_rmse_m_per_s;
   required double session_total_reward;
   required int64 session_ticks;
 }";
 
-/// Columns of measured values: exact doubles that neither repeat nor compress as dictionaries.
+/// Columns of measured values (single precision) and the session reward (double): numbers that neither repeat
+/// nor compress as dictionaries.
 const MEASURED: [&str; 7] = [
     "error_m",
     "score",
@@ -116,6 +118,12 @@ fn column(c: &Chunk, n: usize, k: usize) -> Vec<Option<f64>> {
         .collect()
 }
 
+/// Whether column `i` (4..=12, the float columns) is a double (`alpha`, `c`, `session_total_reward`) rather
+/// than a single-precision measured value.
+fn is_double(i: usize) -> bool {
+    matches!(i, 6 | 7 | 12)
+}
+
 /// `chunk` of `config` as the bytes of a Parquet file.
 pub fn encode(config: &SweepConfig, chunk: &Chunk) -> Result<Vec<u8>> {
     let s = config.schedules.get(chunk.schedule).ok_or_else(|| {
@@ -164,11 +172,18 @@ pub fn encode(config: &SweepConfig, chunk: &Chunk) -> Result<Vec<u8>> {
             }
             4..=12 => {
                 let v = column(chunk, n, index - 4);
-                let values: Vec<f64> = v.iter().flatten().copied().collect();
                 let def: Vec<i16> = v.iter().map(|x| x.is_some() as i16).collect();
-                let optional = col.typed::<DoubleType>().get_descriptor().max_def_level() > 0;
-                col.typed::<DoubleType>()
-                    .write_batch(&values, optional.then_some(&def[..]), None)
+                let values = v.iter().flatten().copied();
+                if is_double(index) {
+                    let w = col.typed::<DoubleType>();
+                    let def = (w.get_descriptor().max_def_level() > 0).then_some(&def[..]);
+                    w.write_batch(&values.collect::<Vec<f64>>(), def, None)
+                } else {
+                    // Exact: a record holds its measured values rounded to f32 already.
+                    let w = col.typed::<FloatType>();
+                    let def = (w.get_descriptor().max_def_level() > 0).then_some(&def[..]);
+                    w.write_batch(&values.map(|x| x as f32).collect::<Vec<f32>>(), def, None)
+                }
             }
             _ => {
                 let v: Vec<i64> = chunk
@@ -270,7 +285,12 @@ pub fn decode<R: ChunkReader + 'static>(
         let (learner, _) = read_column!(rg, 1, Int64Type, rows);
         let mut f: Vec<Vec<Option<f64>>> = Vec::new();
         for k in 0..9 {
-            let (values, def) = read_column!(rg, 4 + k, DoubleType, rows);
+            let (values, def) = if is_double(4 + k) {
+                read_column!(rg, 4 + k, DoubleType, rows)
+            } else {
+                let (v, def) = read_column!(rg, 4 + k, FloatType, rows);
+                (v.into_iter().map(f64::from).collect(), def)
+            };
             let mut it = values.into_iter();
             let col: Vec<Option<f64>> = if def.is_empty() {
                 it.map(Some).collect()

@@ -1,11 +1,18 @@
 //! What a sweep keeps of one learner's session: per trial the error (`None` for a miss), score, knobs and the
-//! papers' own outcome measures (the skill, timing, and VT Eq. 16's velocity RMSE).
+//! papers' own outcome measures (the skill, timing, and VT Eq. 16's velocity RMSE), measured values in single
+//! precision.
 
 use crate::rollout::SessionRecord;
 use serde::{Deserialize, Serialize};
 
 /// One learner's session, reduced to what the metrics read. Stored in the results file; JSON floats
 /// round-trip exactly (serde_json's `float_roundtrip`), so numbers read back equal those computed.
+///
+/// The measured values (error, score, skill, timing error, velocity RMSE) are rounded once, here, to the
+/// nearest `f32` (a relative step of 2^-24: 6 nm on a 0.1 m error, far below the camera's millimetres), which
+/// is how the Parquet dataset stores them, in half the bytes of a double. So every format, backend and
+/// resume sees the same numbers, and the statistics, tuner objective and plots are computed from them. The
+/// knobs (`alpha`, `c`), the session reward and the ticks stay exact.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LearnerRecord {
@@ -44,9 +51,9 @@ impl From<&SessionRecord> for LearnerRecord {
             error_m: s
                 .trials
                 .iter()
-                .map(|t| t.error_m.filter(|e| e.is_finite()))
+                .map(|t| t.error_m.filter(|e| e.is_finite()).map(single))
                 .collect(),
-            score: s.trials.iter().map(|t| t.score).collect(),
+            score: s.trials.iter().map(|t| single(t.score)).collect(),
             alpha: s.trials.iter().map(|t| t.alpha).collect(),
             c: s.trials.iter().map(|t| t.c).collect(),
             skill: s.trials.iter().map(|t| t.skill.map(finite)).collect(),
@@ -62,8 +69,14 @@ impl From<&SessionRecord> for LearnerRecord {
     }
 }
 
+/// A measured value as the dataset stores it: the nearest `f32`, widened back (exactly).
+fn single(x: f64) -> f64 {
+    x as f32 as f64
+}
+
+/// A finite measured value in single precision, `None` where not measured (NaN).
 fn finite(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
+    x.is_finite().then_some(single(x))
 }
 
 /// Mean of the values present among `trials` of `v`, `None` when there are none (or `v` is shorter).
@@ -146,7 +159,8 @@ mod tests {
         assert!(r.has_trials(4) && !r.has_trials(3));
     }
 
-    /// The papers' outcome measures come from each trial's record, NaN (not measured) as `None`.
+    /// The papers' outcome measures come from each trial's record, NaN (not measured) as `None`, measured
+    /// values rounded to single precision.
     #[test]
     fn records_carry_the_papers_outcome_measures_per_trial() {
         use coachgym_env::session::{TrialInfo, TrialKind};
@@ -171,9 +185,12 @@ mod tests {
             total_reward: 0.0,
         };
         let r = LearnerRecord::from(&s);
-        assert_eq!(r.skill, vec![[Some(0.69), None]; 2]);
-        assert_eq!(r.timing_error_s, vec![Some(0.02); 2]);
-        assert_eq!(r.velocity_rmse_m_per_s, vec![Some(0.05), None]);
+        let f = |x: f32| Some(x as f64);
+        assert_eq!(r.skill, vec![[f(0.69), None]; 2]);
+        assert_eq!(r.timing_error_s, vec![f(0.02); 2]);
+        assert_eq!(r.velocity_rmse_m_per_s, vec![f(0.05), None]);
+        assert_eq!((r.error_m[0], r.score[0]), (f(0.1), 0.9f32 as f64));
+        assert_eq!((r.alpha[0], r.c[0]), (0.0, 1.0));
     }
 
     #[test]
