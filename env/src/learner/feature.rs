@@ -1,5 +1,6 @@
 //! One task feature of a learner: its parameters and its fast, slow and use-dependent processes.
 
+use super::rate_decay::RateDecay;
 use crate::{finite, in_range, Result};
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +43,9 @@ pub struct FeatureParams {
     /// Reward-process rate `B_r` in `[0, 1]` (see `reward`). Default 0 (off).
     #[serde(default)]
     pub b_r: f64,
+    /// How the error-learning rates fall with practice (see `rate_decay`). Default `None`: they stay fixed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate_decay: Option<RateDecay>,
 }
 
 fn default_a_r() -> f64 {
@@ -75,6 +79,7 @@ impl Default for FeatureParams {
             relevance_sd: None,
             a_r: default_a_r(),
             b_r: 0.0,
+            rate_decay: None,
         }
     }
 }
@@ -110,6 +115,9 @@ impl FeatureParams {
         }
         in_range("a_r", self.a_r, 0.0, 1.0)?;
         in_range("b_r", self.b_r, 0.0, 1.0)?;
+        if let Some(d) = &self.rate_decay {
+            d.validate()?;
+        }
         Ok(())
     }
 }
@@ -125,6 +133,9 @@ pub struct FeatureState {
     pub x_u: f64,
     /// Reward (success-based) process `x_r`.
     pub x_r: f64,
+    /// Trials with an outcome learned from so far (for `rate_decay`).
+    #[serde(default)]
+    pub outcomes: u32,
 }
 
 impl FeatureState {
@@ -135,8 +146,9 @@ impl FeatureState {
 
     /// One trial's update from `drive`; `g_c` is the time-scale transfer, `eta_draw` a standard normal draw
     /// for the slow process's state noise. The error signal saturates (`e_s tanh(y / e_s)`, Herzfeld et al.
-    /// 2014) and is weighted by its relevance. A non-finite sensed error (a trial with no outcome) teaches
-    /// the error processes nothing; retention still applies.
+    /// 2014) and is weighted by its relevance; the error rates fall with the trials with an outcome so far
+    /// (`rate_decay`, off by default). A non-finite sensed error (a trial with no outcome) teaches the error
+    /// processes nothing and is not counted; retention still applies.
     pub fn update(&mut self, p: &FeatureParams, drive: &Drive, g_c: f64, eta_draw: f64) {
         let y = drive.sensed;
         let g = if y.is_finite() {
@@ -145,8 +157,12 @@ impl FeatureState {
             0.0
         };
         let finite_or_0 = |x: f64| if x.is_finite() { x } else { 0.0 };
-        self.x_f = p.a_f * self.x_f + p.b_f * g;
-        self.x_s = p.a_s * self.x_s + g_c * p.b_s * g + p.eta * eta_draw;
+        let (k_f, k_s) = super::rate_decay::factors(p.rate_decay, self.outcomes);
+        self.x_f = p.a_f * self.x_f + k_f * p.b_f * g;
+        self.x_s = p.a_s * self.x_s + g_c * k_s * p.b_s * g + p.eta * eta_draw;
+        if y.is_finite() {
+            self.outcomes = self.outcomes.saturating_add(1);
+        }
         self.x_u = p.a_u * self.x_u + g_c * p.b_u * finite_or_0(drive.pulled);
         self.x_r = p.a_r * self.x_r + g_c * p.b_r * finite_or_0(drive.reinforced);
     }
@@ -207,6 +223,7 @@ mod tests {
             x_s: 1.0,
             x_u: 1.0,
             x_r: 1.0,
+            outcomes: 0,
         };
         s.update(&p, &drive(f64::NAN, f64::NAN), 1.0, 0.0);
         assert_eq!(
@@ -215,7 +232,8 @@ mod tests {
                 x_f: 0.68,
                 x_s: 0.994,
                 x_u: 0.998,
-                x_r: 0.9995
+                x_r: 0.9995,
+                outcomes: 0,
             }
         );
     }

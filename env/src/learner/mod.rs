@@ -21,13 +21,15 @@
 //! Mechanisms by which help can help, or harm, each in its own file (all off in `Mechanisms::default()`):
 //! `relevance` (errors far outside what the learner expects teach little), `reward` (a success reinforces
 //! the movement made, into a well-retained process `x_r`), `guidance` (effort gates what being moved
-//! teaches, and a slacking learner expresses less of what it has learned).
+//! teaches, and a slacking learner expresses less of what it has learned), `rate_decay` (the error-learning
+//! rates fall with practice, per feature; off in every default population).
 
 pub mod ball_return;
 mod effort;
 mod feature;
 mod guidance;
 mod population;
+mod rate_decay;
 mod relevance;
 mod reward;
 pub mod target_hitting;
@@ -38,6 +40,7 @@ pub use effort::EffortParams;
 pub use feature::{Drive, FeatureParams, FeatureState};
 pub use guidance::GuidanceParams;
 pub use population::{Population, Preset, Spread};
+pub use rate_decay::RateDecay;
 pub use relevance::relevance;
 pub use reward::{reinforcement, RewardParams};
 pub use task_population::TaskPopulation;
