@@ -55,6 +55,12 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--vf-coef", type=float, default=0.5)
     p.add_argument("--max-grad-norm", type=float, default=0.5)
     p.add_argument("--init-log-std", type=float, default=-0.5)
+    p.add_argument("--init-alpha", type=float, default=None,
+                   help="start the policy's mean action at this alpha and --init-c (the actor's output bias is set "
+                        "to that unit action; default: the untrained network's own output, the box's middle)")
+    p.add_argument("--init-c", type=float, default=1.0, help="the starting mean c with --init-alpha")
+    p.add_argument("--norm-reward", type=int, default=0,
+                   help="scale rewards by the running SD of the discounted return (CleanRL's NormalizeReward)")
     p.add_argument("--threads", type=int, default=0, help="env threads (0: one per core)")
     p.add_argument("--eval-seed", type=int, default=11)
     p.add_argument("--eval-learners", type=int, default=64)
@@ -93,6 +99,17 @@ def init_params(key: jax.Array, obs_dim: int, act_dim: int, log_std: float) -> d
     }
 
 
+def initial_params(args: argparse.Namespace, key: jax.Array) -> dict[str, Any]:
+    """The untrained networks; with ``--init-alpha`` the actor's output bias is that start's unit action, so
+    the policy's mean action is ``(init_alpha, init_c)`` plus a small term in the observation (last layer
+    scaled 0.01)."""
+    params = init_params(key, coachgym.OBS_DIM, 2, args.init_log_std)
+    if args.init_alpha is not None:
+        w, _ = params["actor"][-1]
+        params["actor"][-1] = (w, jnp.asarray(unit_action(args, args.init_alpha, args.init_c), jnp.float32))
+    return params
+
+
 def log_prob(mean: jax.Array, log_std: jax.Array, a: jax.Array) -> jax.Array:
     z = (a - mean) / jnp.exp(log_std)
     return jnp.sum(-0.5 * z**2 - log_std - 0.5 * jnp.log(2 * jnp.pi), axis=-1)
@@ -123,6 +140,26 @@ class Batch(NamedTuple):
     advantages: jax.Array
     returns: jax.Array
     coached: jax.Array
+
+
+class RewardScaler:
+    """CleanRL's ``NormalizeReward``: each reward divided by the running SD of its env's discounted return
+    (Welford over every step of every env). The observations need no such scaling: they lie in ``[-1, 1]``."""
+
+    def __init__(self, n: int, gamma: float) -> None:
+        self.ret = np.zeros(n)
+        self.gamma = gamma
+        self.count, self.mean, self.m2 = 1e-4, 0.0, 0.0
+
+    def __call__(self, r: np.ndarray, ended: np.ndarray) -> np.ndarray:
+        self.ret = self.ret * self.gamma + r
+        for x in self.ret:
+            self.count += 1
+            d = x - self.mean
+            self.mean += d / self.count
+            self.m2 += d * (x - self.mean)
+        self.ret[ended] = 0.0
+        return r / np.sqrt(self.m2 / self.count + 1e-8)
 
 
 def gae(rewards, dones, vals, last_value, last_done, gamma, lam):  # type: ignore[no-untyped-def]
@@ -201,10 +238,15 @@ def evaluate(
     return total, np.mean(test_err, axis=0)
 
 
+def unit_action(args: argparse.Namespace, alpha: float, c: float) -> list[float]:
+    """``(alpha, c)`` as the env's unit action in ``[-1, 1]^2``."""
+    lo, hi = make_env(args, 1).core.c_range
+    return [2.0 * alpha - 1.0, 2.0 * (c - lo) / (hi - lo) - 1.0]
+
+
 def constant(args: argparse.Namespace, alpha: float, c: float = 1.0) -> Any:
     """The constant schedule ``(alpha, c)`` as unit actions (``alpha = 0, c = 1``: no help)."""
-    lo, hi = make_env(args, 1).core.c_range
-    unit = [2.0 * alpha - 1.0, 2.0 * (c - lo) / (hi - lo) - 1.0]
+    unit = unit_action(args, alpha, c)
     return lambda obs: np.tile(unit, (obs.shape[0], 1))
 
 
@@ -216,7 +258,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     mb_size = batch // args.num_minibatches
     key = jax.random.PRNGKey(args.seed)
     key, k = jax.random.split(key)
-    params = init_params(k, coachgym.OBS_DIM, 2, args.init_log_std)
+    params = initial_params(args, k)
     initial = params
     schedule = (
         optax.linear_schedule(args.learning_rate, 0.0, iterations * args.update_epochs * args.num_minibatches)
@@ -233,6 +275,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     seeds = [TRAIN_SEEDS[i % len(TRAIN_SEEDS)] for i in range(n)]
     obs, _ = envs.reset(seed=seeds, options={"learner": [100_000 * (i // 3) for i in range(n)]})
     done = np.zeros(n, np.float32)
+    scaler = RewardScaler(n, args.gamma)
     episode_returns: list[float] = []
     running = np.zeros(n)
     buf = {k: np.zeros((T, n) + s, np.float32) for k, s in
@@ -249,7 +292,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
             obs, r, term, trunc, info = envs.step(np.clip(a, -1.0, 1.0).astype(np.float64))
             coached = np.asarray(info.get("kind", np.full(n, None))) == "coached"
             buf["coached"][t] = coached
-            buf["rewards"][t] = r
+            buf["rewards"][t] = scaler(r, term | trunc) if args.norm_reward else r
             running += r
             ended = term | trunc
             for i in np.flatnonzero(ended):
@@ -297,7 +340,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
         v_none, _ = evaluate(args, constant(args, 0.0), 1, args.val_learners, 50_000)
         d = v_ppo - v_none
         val = [float(d.mean()), float(d.std(ddof=1) / np.sqrt(len(d)))]
-    alpha = float(np.mean((ppo(np.zeros((1, coachgym.OBS_DIM))) + 1) / 2))
+    alpha = float((ppo(np.zeros((1, coachgym.OBS_DIM)))[0, 0] + 1) / 2)
     return {
         "env_id": args.env_id,
         "reward": args.reward,

@@ -38,3 +38,19 @@ def test_a_brief_ppo_run_trains_and_evaluates_on_held_out_learners(env_id):
     # The paired difference of progress returns is the retention gain over no help, in units of error_ref.
     gain = (out["retention_no_help_m"] - out["retention_ppo_m"]) / 0.3
     assert abs(out["paired_diff"] - gain) < 1e-6
+
+
+def test_init_alpha_starts_the_policy_at_that_action_and_rewards_can_be_scaled():
+    ppo = load()
+    args = ppo.parse_args(["--env-id", "coachgym/BallReturn-v0", "--init-alpha", "0", "--init-c", "1"])
+    params = ppo.initial_params(args, ppo.jax.random.PRNGKey(0))
+    start = np.asarray(ppo.mean_action(params, ppo.jnp.zeros((1, ppo.coachgym.OBS_DIM))))[0]
+    np.testing.assert_allclose(start, ppo.unit_action(args, 0.0, 1.0), atol=1e-6)
+    assert start[0] == -1.0, "alpha 0: no help"
+    default = ppo.initial_params(ppo.parse_args([]), ppo.jax.random.PRNGKey(0))
+    assert np.allclose(ppo.mean_action(default, ppo.jnp.zeros((1, ppo.coachgym.OBS_DIM))), 0.0), "box middle"
+    # CleanRL's NormalizeReward: rewards over the running SD of the discounted return.
+    scaler = ppo.RewardScaler(2, 0.99)
+    rng = np.random.default_rng(0)
+    out = np.array([scaler(0.01 * rng.standard_normal(2), np.zeros(2, bool)) for _ in range(2000)])
+    assert 0.05 < out.std() < 1.0 and np.isfinite(out).all()
