@@ -18,7 +18,6 @@ use coachgym_env::session::Task;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
-use std::sync::Once;
 
 /// Plot size, pixels (the retention bars grow taller past 14 schedules).
 const SIZE: (u32, u32) = (1280, 720);
@@ -58,17 +57,10 @@ const KEY: RGBColor = RGBColor(110, 110, 110);
 /// How much of white an interval outline mixes into its schedule's colour.
 const TINT: f64 = 0.55;
 
+/// Registers the bundled DejaVu Sans as `sans-serif` for PNG text (once per process; the env's frames use the
+/// same registration).
 pub(crate) fn fonts() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // The bytes are valid TrueType fonts shipped by the crate; a failure would only lose PNG text.
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            dejavu::sans::regular(),
-        );
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
-    });
+    coachgym_render::fonts();
 }
 
 pub(crate) fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
