@@ -1,9 +1,9 @@
-"""A stable-baselines3 ``VecEnv`` over coachgym's native vector env (about 40 lines); used by ``sb3_ppo.py``.
+"""A stable-baselines3 ``VecEnv`` over coachgym's native vector env (about 40 lines); used by ``sb3_train.py``.
 
 stable-baselines3 steps its own ``VecEnv`` API, so ``NativeVecEnv`` adapts a ``coachgym.CoachVectorEnv``
 (same-step autoreset, unit actions, ``final_obs`` as SB3's ``terminal_observation``): every sub-environment is
 stepped in Rust in one call. Sub-env ``i`` runs population seed ``seeds[i % len(seeds)]``, learners from
-``100000 * (i // len(seeds))`` on (one more each episode). ``sb3_ppo.py`` trains and evaluates PPO on it.
+``100000 * (i // len(seeds))`` on (one more each episode). ``sb3_train.py`` trains and evaluates PPO or SAC on it.
 """
 
 from __future__ import annotations

@@ -1,23 +1,26 @@
-"""stable-baselines3 PPO on coachgym's native vector env, trained on seeds 1-3 and evaluated on held-out learners.
+"""stable-baselines3 PPO or SAC on coachgym's native vector env, trained on seeds 1-3, evaluated on held-out learners.
 
     pip install torch stable-baselines3      # see bindings/README.md for the install routes
-    OMP_NUM_THREADS=1 python bindings/examples/sb3_ppo.py --env-id coachgym/BallReturn-v0 --total-timesteps 200000
+    OMP_NUM_THREADS=1 python bindings/examples/sb3_train.py --algo sac --env-id coachgym/TargetHitting-v0
 
-Training runs the README's recipe: ``NativeVecEnv`` (``sb3_native.py``, next to this file) with 16 sub-envs on
-learners of population seeds 1, 2 and 3, ``reward="progress"``, and PPO with ``n_steps=64``, ``batch_size=256``,
-``gamma=0.99``, ``gae_lambda=0.95``, ``n_epochs=10``, ``learning_rate=3e-4`` (stable-baselines3's defaults
-otherwise). The evaluation is held out: learners ``0..eval_learners`` of ``--eval-seed`` (default 11), one
-episode each, the policy's mean action against no help ``(alpha, c) = (0, 1)``, the constant ``(0.5, 1)`` (the
-PV paper's method) and the untrained network, on the same learners. Each comparison is
-``coachgym.paired`` on the per-learner progress returns (PPO minus other): since the progress return is
+Training uses ``NativeVecEnv`` (``sb3_native.py``, next to this file) with 16 sub-envs on learners of population
+seeds 1, 2 and 3 and ``reward="progress"``. ``--algo ppo`` (the default) runs the README's PPO recipe:
+``n_steps=64``, ``batch_size=256``, ``gamma=0.99``, ``gae_lambda=0.95``, ``n_epochs=10``,
+``learning_rate=3e-4``. ``--algo sac`` runs SAC with ``train_freq=1`` (every vector step, 16 transitions),
+``gradient_steps=2``, ``learning_starts=2000``, ``batch_size=256``, a 200,000-transition buffer and
+``learning_rate=3e-4`` (stable-baselines3's defaults otherwise: automatic entropy, ``tau=0.005``). The
+evaluation is held out: learners ``0..eval_learners`` of ``--eval-seed`` (default 11), one episode each, the
+policy's deterministic action against no help ``(alpha, c) = (0, 1)``, the constant ``(0.5, 1)`` (the PV
+paper's method) and the untrained network, on the same learners. Each comparison is ``coachgym.paired`` on the
+per-learner progress returns (trained minus other): since the progress return is
 ``(P_0 - retention) / error_ref`` with ``P_0`` fixed per learner, a positive difference is a retention gain in
 units of ``error_ref``. ``--val-learners`` adds an in-sample validation (learners 50000.. of seed 1, never
 trained on), for choosing settings without looking at the held-out seed. Training is reproducible: the same
 arguments give the same network (torch on one thread). Prints one JSON line with the result; the figures
-measured with it, and the settings chosen by the validation, are in bindings/README.md:
+measured with it are in bindings/README.md:
 
-    python bindings/examples/sb3_ppo.py --env-id coachgym/TargetHitting-v0 --log-std-init -0.5
-    python bindings/examples/sb3_ppo.py --env-id coachgym/BallReturn-v0 --gamma 0.9 --learning-rate 1e-4 --n-epochs 4
+    python bindings/examples/sb3_train.py --algo sac --env-id coachgym/TargetHitting-v0 --total-timesteps 50000
+    python bindings/examples/sb3_train.py --env-id coachgym/TargetHitting-v0 --log-std-init -0.5
 """
 
 from __future__ import annotations
@@ -32,7 +35,7 @@ from typing import Any
 import numpy as np
 import torch
 from sb3_native import NativeVecEnv
-from stable_baselines3 import PPO
+from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.vec_env import VecMonitor
 
 import coachgym
@@ -40,14 +43,16 @@ import coachgym
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--algo", default="ppo", choices=["ppo", "sac"])
     p.add_argument("--env-id", default="coachgym/BallReturn-v0", choices=coachgym.ENV_IDS)
     p.add_argument("--total-timesteps", type=int, default=200_000)
     p.add_argument("--seed", type=int, default=1, help="seed of the network's initialisation and sampling")
     p.add_argument("--num-envs", type=int, default=16)
     p.add_argument("--gamma", type=float, default=0.99)
     p.add_argument("--learning-rate", type=float, default=3e-4)
-    p.add_argument("--n-epochs", type=int, default=10)
-    p.add_argument("--log-std-init", type=float, default=0.0, help="initial log std of the Gaussian policy")
+    p.add_argument("--n-epochs", type=int, default=10, help="PPO only")
+    p.add_argument("--log-std-init", type=float, default=0.0, help="PPO only: initial log std of the Gaussian")
+    p.add_argument("--gradient-steps", type=int, default=2, help="SAC only: updates per vector step")
     p.add_argument("--threads", type=int, default=1, help="torch and env threads (0: env uses one per core)")
     p.add_argument("--eval-seed", type=int, default=11, help="held-out population seed (never 1-3)")
     p.add_argument("--eval-learners", type=int, default=64)
@@ -93,18 +98,24 @@ def compare(x: np.ndarray, y: np.ndarray) -> dict[str, Any]:
 
 def main(args: argparse.Namespace) -> dict[str, Any]:
     if args.eval_seed in (1, 2, 3):
-        raise SystemExit("sb3_ppo: --eval-seed must be held out (not a training seed 1-3)")
+        raise SystemExit("sb3_train: --eval-seed must be held out (not a training seed 1-3)")
     torch.set_num_threads(max(1, args.threads))
     start = time.time()
     venv = VecMonitor(NativeVecEnv(args.env_id, args.num_envs, seeds=[1, 2, 3], reward="progress",
                                     threads=args.threads))
-    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=256, gamma=args.gamma, gae_lambda=0.95,
-                learning_rate=args.learning_rate, n_epochs=args.n_epochs, seed=args.seed, verbose=0,
-                policy_kwargs={"log_std_init": args.log_std_init})
+    model: PPO | SAC
+    if args.algo == "ppo":
+        model = PPO("MlpPolicy", venv, n_steps=64, batch_size=256, gamma=args.gamma, gae_lambda=0.95,
+                    learning_rate=args.learning_rate, n_epochs=args.n_epochs, seed=args.seed, verbose=0,
+                    policy_kwargs={"log_std_init": args.log_std_init})
+    else:
+        model = SAC("MlpPolicy", venv, gamma=args.gamma, train_freq=1, gradient_steps=args.gradient_steps,
+                    learning_starts=2000, batch_size=256, buffer_size=200_000, learning_rate=args.learning_rate,
+                    seed=args.seed, verbose=0)
     initial = copy.deepcopy(model.policy)
     model.learn(args.total_timesteps)
     trained_on = {seed for seed, _ in venv.venv.envs.learners()}
-    assert trained_on <= {1, 2, 3}, f"sb3_ppo: trained on population seeds {trained_on}, not 1-3"
+    assert trained_on <= {1, 2, 3}, f"sb3_train: trained on population seeds {trained_on}, not 1-3"
     train_s = time.time() - start
     ep = [e["r"] for e in model.ep_info_buffer]
 
@@ -122,7 +133,7 @@ def main(args: argparse.Namespace) -> dict[str, Any]:
     if args.save:
         model.save(args.save)
     return {
-        "env_id": e, "timesteps": model.num_timesteps, "train_seconds": round(train_s, 1),
+        "algo": args.algo, "env_id": e, "timesteps": model.num_timesteps, "train_seconds": round(train_s, 1),
         "train_return_last100": float(np.mean(ep)) if ep else None,
         "eval_seed": s, "eval_learners": m,
         "return_ppo": float(ppo.mean()), "return_no_help": float(none.mean()),
