@@ -2,7 +2,7 @@
 //! learners of one schedule, appended as chunks finish; `--resume` reads it back and continues.
 //!
 //! ```text
-//! {"format":"coachgym-sweep-results","version":1,"config":{...}}
+//! {"format":"coachgym-sweep-results","version":2,"config":{...}}
 //! {"schedule":3,"name":"br-stepped","chunk":0,"records":[{"learner":0,"error_m":[0.21,null,...],...},...]}
 //! ```
 //! Each line is written whole in one write and synced before the next, and the out dir is locked, so lines
@@ -22,8 +22,9 @@ use std::path::{Path, PathBuf};
 pub const RESULTS_FILE: &str = "results.jsonl";
 /// The `format` of the header line.
 pub const FORMAT: &str = "coachgym-sweep-results";
-/// The version this build writes and reads.
-pub const VERSION: u32 = 1;
+/// The version this build writes and reads: 2 since records hold their measured values in single precision
+/// (`LearnerRecord`), so a version-1 file, whose doubles would mix with them, is refused on `--resume`.
+pub const VERSION: u32 = 2;
 
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
