@@ -53,6 +53,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--n-epochs", type=int, default=10, help="PPO only")
     p.add_argument("--log-std-init", type=float, default=0.0, help="PPO only: initial log std of the Gaussian")
     p.add_argument("--gradient-steps", type=int, default=2, help="SAC only: updates per vector step")
+    p.add_argument("--init-alpha", type=float, default=None,
+                   help="SAC only: start the policy near (alpha, c = 1) (its output bias set to that action, "
+                        "squashed to 0.995 of the box, its weights scaled by 0.01); default: the box's middle")
     p.add_argument("--threads", type=int, default=1, help="torch and env threads (0: env uses one per core)")
     p.add_argument("--eval-seed", type=int, default=11, help="held-out population seed (never 1-3)")
     p.add_argument("--eval-learners", type=int, default=64)
@@ -60,6 +63,16 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
                    help="in-sample validation on learners 50000.. of seed 1 (unused in training; 0: skip)")
     p.add_argument("--save", default=None, help="where to save the trained model (default: not saved)")
     return p.parse_args(argv)
+
+
+def start_near(model: SAC, c_range: tuple[float, float], alpha: float) -> None:
+    """Moves the untrained SAC actor's mean action to about ``(alpha, c = 1)``: the output layer's bias to that
+    unit action (inside the tanh squashing, so at most 0.995 of the box) and its weights scaled by 0.01."""
+    lo, hi = c_range
+    unit = np.clip([2.0 * alpha - 1.0, 2.0 * (1.0 - lo) / (hi - lo) - 1.0], -0.995, 0.995)
+    with torch.no_grad():
+        model.actor.mu.weight.mul_(0.01)
+        model.actor.mu.bias.copy_(torch.as_tensor(np.arctanh(unit), dtype=torch.float32))
 
 
 def returns(env_id: str, policy: Any, seed: int, learners: int, threads: int, first: int = 0) -> np.ndarray:
@@ -112,6 +125,8 @@ def main(args: argparse.Namespace) -> dict[str, Any]:
         model = SAC("MlpPolicy", venv, gamma=args.gamma, train_freq=1, gradient_steps=args.gradient_steps,
                     learning_starts=2000, batch_size=256, buffer_size=200_000, learning_rate=args.learning_rate,
                     seed=args.seed, verbose=0)
+        if args.init_alpha is not None:
+            start_near(model, venv.venv.envs.core.c_range, args.init_alpha)
     initial = copy.deepcopy(model.policy)
     model.learn(args.total_timesteps)
     trained_on = {seed for seed, _ in venv.venv.envs.learners()}
