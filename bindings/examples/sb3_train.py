@@ -62,14 +62,16 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--val-learners", type=int, default=48,
                    help="in-sample validation on learners 50000.. of seed 1 (unused in training; 0: skip)")
     p.add_argument("--save", default=None, help="where to save the trained model (default: not saved)")
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    if args.init_alpha is not None and args.algo != "sac":
+        p.error("--init-alpha is for --algo sac only")
+    return args
 
 
-def start_near(model: SAC, c_range: tuple[float, float], alpha: float) -> None:
+def start_near(model: SAC, env_id: str, alpha: float) -> None:
     """Moves the untrained SAC actor's mean action to about ``(alpha, c = 1)``: the output layer's bias to that
     unit action (inside the tanh squashing, so at most 0.995 of the box) and its weights scaled by 0.01."""
-    lo, hi = c_range
-    unit = np.clip([2.0 * alpha - 1.0, 2.0 * (1.0 - lo) / (hi - lo) - 1.0], -0.995, 0.995)
+    unit = np.clip(unit_action(env_id, alpha, 1.0), -0.995, 0.995)
     with torch.no_grad():
         model.actor.mu.weight.mul_(0.01)
         model.actor.mu.bias.copy_(torch.as_tensor(np.arctanh(unit), dtype=torch.float32))
@@ -90,11 +92,16 @@ def returns(env_id: str, policy: Any, seed: int, learners: int, threads: int, fi
     return total
 
 
-def constant(env_id: str, alpha: float, c: float = 1.0) -> Any:
-    """The constant schedule ``(alpha, c)`` as unit actions (``alpha = 0, c = 1``: no help)."""
+def unit_action(env_id: str, alpha: float, c: float) -> list[float]:
+    """``(alpha, c)`` as the env's unit action in ``[-1, 1]^2``."""
     cls = coachgym.BallReturnVectorEnv if "BallReturn" in env_id else coachgym.TargetHittingVectorEnv
     lo, hi = cls(1).core.c_range
-    unit = [2.0 * alpha - 1.0, 2.0 * (c - lo) / (hi - lo) - 1.0]
+    return [2.0 * alpha - 1.0, 2.0 * (c - lo) / (hi - lo) - 1.0]
+
+
+def constant(env_id: str, alpha: float, c: float = 1.0) -> Any:
+    """The constant schedule ``(alpha, c)`` as unit actions (``alpha = 0, c = 1``: no help)."""
+    unit = unit_action(env_id, alpha, c)
     return lambda obs: np.tile(unit, (obs.shape[0], 1))
 
 
@@ -126,7 +133,7 @@ def main(args: argparse.Namespace) -> dict[str, Any]:
                     learning_starts=2000, batch_size=256, buffer_size=200_000, learning_rate=args.learning_rate,
                     seed=args.seed, verbose=0)
         if args.init_alpha is not None:
-            start_near(model, venv.venv.envs.core.c_range, args.init_alpha)
+            start_near(model, args.env_id, args.init_alpha)
     initial = copy.deepcopy(model.policy)
     model.learn(args.total_timesteps)
     trained_on = {seed for seed, _ in venv.venv.envs.learners()}
