@@ -1,0 +1,43 @@
+"""bindings/examples/reward_by_phase.py: a constant schedule's paired progress-return difference from no help,
+split by trial kind, on the same learners."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "bindings" / "examples" / "reward_by_phase.py"
+
+
+def load():
+    spec = importlib.util.spec_from_file_location("reward_by_phase", EXAMPLE)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["reward_by_phase"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def run(*argv: str) -> dict:
+    m = load()
+    return m.by_phase(m.parse_args(["--learners", "4", "--threads", "2", *argv]))
+
+
+def test_the_phases_add_up_and_unassisted_trials_before_coaching_are_identical():
+    out = run("--env-id", "coachgym/BallReturn-v0", "--alpha", "1")
+    phases = out["phase_sums_vs_no_help"]
+    assert list(phases) == ["unassisted", "coached", "test"]
+    # Ball return's unassisted set comes before any coached trial: the same learners, the same draws, the same
+    # trials under both schedules.
+    assert phases["unassisted"] == [0.0, 0.0]
+    assert sum(p[0] for p in phases.values()) == pytest.approx(out["episode_sum_vs_no_help"][0], abs=1e-12)
+    lo, hi = out["test_phase_running_sum_range"]
+    assert lo <= hi
+
+
+def test_no_help_against_itself_differs_nowhere(env_id):
+    out = run("--env-id", env_id, "--alpha", "0")
+    assert all(p == [0.0, 0.0] for p in out["phase_sums_vs_no_help"].values())
+    assert out["episode_sum_vs_no_help"] == [0.0, 0.0]
