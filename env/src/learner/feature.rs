@@ -46,6 +46,18 @@ pub struct FeatureParams {
     /// How the error-learning rates fall with practice (see `rate_decay`). Default `None`: they stay fixed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate_decay: Option<RateDecay>,
+    /// Share of its remaining deviation a learner corrects at once when it discovers an explicit strategy,
+    /// in `[0, 1]` (see `discovery`). Default 0 (off).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub explicit: f64,
+    /// Chance of discovering that strategy on a trial with an outcome after 100 such trials, unassisted, in
+    /// `[0, 1]`; it grows in proportion to practice (see `discovery`). Default 0 (off).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub discovery: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 fn default_a_r() -> f64 {
@@ -80,6 +92,8 @@ impl Default for FeatureParams {
             a_r: default_a_r(),
             b_r: 0.0,
             rate_decay: None,
+            explicit: 0.0,
+            discovery: 0.0,
         }
     }
 }
@@ -118,6 +132,8 @@ impl FeatureParams {
         if let Some(d) = &self.rate_decay {
             d.validate()?;
         }
+        in_range("explicit", self.explicit, 0.0, 1.0)?;
+        in_range("discovery", self.discovery, 0.0, 1.0)?;
         Ok(())
     }
 }
@@ -136,12 +152,18 @@ pub struct FeatureState {
     /// Trials with an outcome learned from so far (for `rate_decay`).
     #[serde(default)]
     pub outcomes: u32,
+    /// Explicit (strategic) correction `x_e`, set once when the strategy is discovered (see `discovery`).
+    #[serde(default)]
+    pub x_e: f64,
+    /// Whether the explicit strategy has been discovered.
+    #[serde(default)]
+    pub discovered: bool,
 }
 
 impl FeatureState {
-    /// What has been learned, `z = x_f + x_s + x_u + x_r`.
+    /// What has been learned, `z = x_f + x_s + x_u + x_r + x_e`.
     pub fn total(&self) -> f64 {
-        self.x_f + self.x_s + self.x_u + self.x_r
+        self.x_f + self.x_s + self.x_u + self.x_r + self.x_e
     }
 
     /// One trial's update from `drive`; `g_c` is the time-scale transfer, `eta_draw` a standard normal draw
@@ -223,7 +245,7 @@ mod tests {
             x_s: 1.0,
             x_u: 1.0,
             x_r: 1.0,
-            outcomes: 0,
+            ..FeatureState::default()
         };
         s.update(&p, &drive(f64::NAN, f64::NAN), 1.0, 0.0);
         assert_eq!(
@@ -233,7 +255,7 @@ mod tests {
                 x_s: 0.994,
                 x_u: 0.998,
                 x_r: 0.9995,
-                outcomes: 0,
+                ..FeatureState::default()
             }
         );
     }

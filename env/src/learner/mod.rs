@@ -22,9 +22,12 @@
 //! `relevance` (errors far outside what the learner expects teach little), `reward` (a success reinforces
 //! the movement made, into a well-retained process `x_r`), `guidance` (effort gates what being moved
 //! teaches, and a slacking learner expresses less of what it has learned), `rate_decay` (the error-learning
-//! rates fall with practice, per feature; off in every default population).
+//! rates fall with practice, per feature; off in every default population), `discovery` (an explicit
+//! strategy corrects part of the deviation at once, at a different trial for each learner; off in every
+//! default population).
 
 pub mod ball_return;
+mod discovery;
 mod effort;
 mod feature;
 mod guidance;
@@ -223,6 +226,10 @@ impl<const N: usize> Learner<N> {
                 reinforced: reinforcement(success, plan.planned[k], fb.moved[k], credit),
             };
             self.state[k].update(p, &drive, g_c, eta);
+            if p.discovery > 0.0 && fb.sensed[k].is_finite() {
+                let u: f64 = rand::Rng::random(rng);
+                discovery::discover(&mut self.state[k], p, credit, u);
+            }
         }
         self.effort = self.params.effort.next(self.effort, fb.error);
     }
