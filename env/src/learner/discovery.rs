@@ -70,6 +70,9 @@ mod tests {
         discover(&mut guided, &p, 0.0, 0.0);
         assert!(!guided.discovered);
         discover(&mut guided, &p, 0.5, 0.49);
-        assert!(guided.discovered, "chance 1.0 * 100 / 100 * 0.5 = 0.5 > 0.49");
+        assert!(
+            guided.discovered,
+            "chance 1.0 * 100 / 100 * 0.5 = 0.5 > 0.49"
+        );
     }
 }
