@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import importlib.util
 import os
+import sys
+from pathlib import Path
+from types import ModuleType
 
 # render_mode="human" opens its pygame window on SDL's dummy driver here (check_env makes every declared mode).
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
@@ -30,3 +34,16 @@ def random_actions(space: gym.spaces.Box, n: int, seed: int) -> np.ndarray:
     """``n`` actions drawn from ``space`` (single-env Box) with their own RNG."""
     space = gym.spaces.Box(space.low, space.high, dtype=space.dtype, seed=seed)
     return np.stack([space.sample() for _ in range(n)])
+
+
+#: The package's runnable examples.
+EXAMPLES = Path(__file__).resolve().parents[2] / "bindings" / "examples"
+
+
+def load_example(name: str) -> ModuleType:
+    """``bindings/examples/<name>.py`` imported as module ``name``."""
+    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module

@@ -4,25 +4,12 @@ runs, see bindings/README.md)."""
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
-
-EXAMPLE = Path(__file__).resolve().parents[2] / "bindings" / "examples" / "ppo_jax.py"
-
-
-def load():
-    spec = importlib.util.spec_from_file_location("ppo_jax", EXAMPLE)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["ppo_jax"] = module
-    spec.loader.exec_module(module)
-    return module
+from conftest import load_example
 
 
 def test_a_brief_ppo_run_trains_and_evaluates_on_held_out_learners(env_id):
-    ppo = load()
+    ppo = load_example("ppo_jax")
     steps = 2 * 4 * 32
     args = ppo.parse_args(
         ["--env-id", env_id, "--total-timesteps", str(steps), "--num-envs", "4", "--num-steps", "32",
@@ -41,7 +28,7 @@ def test_a_brief_ppo_run_trains_and_evaluates_on_held_out_learners(env_id):
 
 
 def test_init_alpha_starts_the_policy_at_that_action_and_rewards_can_be_scaled():
-    ppo = load()
+    ppo = load_example("ppo_jax")
     args = ppo.parse_args(["--env-id", "coachgym/BallReturn-v0", "--init-alpha", "0", "--init-c", "1"])
     params = ppo.initial_params(args, ppo.jax.random.PRNGKey(0))
     start = np.asarray(ppo.mean_action(params, ppo.jnp.zeros((1, ppo.coachgym.OBS_DIM))))[0]

@@ -3,25 +3,12 @@ split by trial kind, on the same learners."""
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import pytest
-
-EXAMPLE = Path(__file__).resolve().parents[2] / "bindings" / "examples" / "reward_by_phase.py"
-
-
-def load():
-    spec = importlib.util.spec_from_file_location("reward_by_phase", EXAMPLE)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["reward_by_phase"] = module
-    spec.loader.exec_module(module)
-    return module
+from conftest import load_example
 
 
 def run(*argv: str) -> dict:
-    m = load()
+    m = load_example("reward_by_phase")
     return m.by_phase(m.parse_args(["--learners", "4", "--threads", "2", *argv]))
 
 

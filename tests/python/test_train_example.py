@@ -2,23 +2,16 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
+from conftest import load_example
 
 import coachgym
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "bindings" / "examples" / "train_coach.py"
-
 
 def test_short_training_run_saves_a_loadable_mlp_policy(tmp_path):
-    spec = importlib.util.spec_from_file_location("train_coach", EXAMPLE)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["train_coach"] = module
-    spec.loader.exec_module(module)
+    module = load_example("train_coach")
     out = tmp_path / "coach.json"
     result = module.main(["--short", "--hidden", "3", "--out", str(out), "--threads", "2"])
     assert len(result["history"]) == 2
