@@ -120,6 +120,32 @@ fn ball_return_table_1_figures_lie_in_their_bands_and_the_washout_rebound_falls_
                 100.0 * band
             );
         }
+        // Each of those eight figures of six subjects is plausible for six learners of the simulated groups
+        // (lowest p seen on seeds 11, 22, 33: 0.115). The control SD ratio and the Fig. 9 correlation are not
+        // pinned here: docs/learners.md reports them as misfits (p 0.011-0.049 and 0.035-0.154).
+        let table1 = |c: &&coachgym_coach::reproduce::six_subjects::SixSubjectCheck| {
+            !matches!(
+                c.statistic,
+                "sd_ratio_set3_to_set2" | "correlation_set2_set3"
+            )
+        };
+        for (group, checks) in [
+            ("control", &s.six_subjects.control),
+            ("assisted", &s.six_subjects.assisted),
+        ] {
+            let pinned: Vec<_> = checks.iter().filter(table1).collect();
+            assert_eq!(pinned.len(), 4);
+            for c in pinned {
+                assert!(
+                    c.p >= 0.05,
+                    "seed {seed}, {group} {}: the paper's {:.4} is implausible for six learners (sim {:.4}, p {:.3})",
+                    c.statistic,
+                    c.paper,
+                    c.simulated,
+                    c.p
+                );
+            }
+        }
         // The PV paper's washout: the first washout trial is above the end of set 2, and the error falls at
         // least half way back toward the set-3 plateau within 10 trials.
         let w = &s.washout;

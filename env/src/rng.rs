@@ -23,6 +23,8 @@ pub enum Purpose {
     Camera = 4,
     /// The probe trial the progress reward runs on a copy of the learner.
     Probe = 5,
+    /// Resampling simulated learners after a run (the PV paper's six-subject samples in `reproduce`).
+    Resample = 6,
 }
 
 /// SplitMix64 finaliser: a bijective avalanche mix of a 64-bit word.

@@ -5,7 +5,7 @@ use clap::{Args, ValueEnum};
 
 use super::args::{whole, whole_usize};
 use super::output::{emit, outln};
-use crate::reproduce::{ball_return, coaching, vra, DEFAULT_LEARNERS, MAX_LEARNERS};
+use crate::reproduce::{ball_return, coaching, six_subjects, vra, DEFAULT_LEARNERS, MAX_LEARNERS};
 use crate::rollout::MAX_THREADS;
 
 /// The studies.
@@ -232,6 +232,36 @@ pub fn run(a: ReproduceArgs) -> crate::Result<()> {
             let t = &s.anova;
             outln!(out, "ANOVA on improvements: group F {:.2} p {:.3}; set F {:.2} p {:.3}; interaction F {:.2} p {:.3}",
                 t.group[0], t.group[1], t.set[0], t.set[1], t.interaction[0], t.interaction[1]);
+            outln!(
+                out,
+                "six-subject samples ({} per group): where Table 1's six subjects fall among six learners drawn from each group",
+                six_subjects::DRAWS
+            );
+            outln!(
+                out,
+                "  {:<28} {:>9} {:>9} {:>8} {:>7}",
+                "statistic",
+                "paper",
+                "sim",
+                "share<=",
+                "p"
+            );
+            for (group, checks) in [
+                ("control", &s.six_subjects.control),
+                ("assisted", &s.six_subjects.assisted),
+            ] {
+                for (c, label) in checks.iter().zip(six_subjects::LABELS) {
+                    outln!(
+                        out,
+                        "  {:<28} {:>9.4} {:>9.4} {:>8.3} {:>7.3}",
+                        format!("{group} {label}"),
+                        c.paper,
+                        c.simulated,
+                        c.share_at_or_below,
+                        c.p
+                    );
+                }
+            }
         }
         Study::BallReturnCoaching | Study::TargetHittingCoaching => {
             let s = if a.study == Study::BallReturnCoaching {

@@ -1,5 +1,6 @@
 //! The PV paper's experiment: 3 sets of 104 trials; the assisted group gets alpha = 0.5 guidance in set 2 only.
 
+use super::six_subjects::{checks as six_subject_checks, SixSubjectCheck};
 use super::{finite_mean, two_groups, StatisticDef};
 use crate::rollout::{pool, SessionRecord};
 use crate::Result;
@@ -141,6 +142,9 @@ pub struct BallReturnStudy {
     pub mean_error_by_trial: ByGroup<Vec<f64>>,
     /// ANOVA on improvements.
     pub anova: Anova,
+    /// Table 1's statistics of six subjects (means, SDs, SD ratio, the Fig. 9 correlation) placed among
+    /// six-learner samples of each simulated group (learners with all three sets).
+    pub six_subjects: ByGroup<Vec<SixSubjectCheck>>,
 }
 
 /// Per-learner mean error of each set (misses discarded).
@@ -212,12 +216,6 @@ const fn def(name: &'static str, paper: f64) -> StatisticDef {
     }
 }
 
-fn sd(v: impl Iterator<Item = f64>) -> f64 {
-    let v: Vec<f64> = v.filter(|x| x.is_finite()).collect();
-    let m = finite_mean(v.iter().copied());
-    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() as f64 - 1.0)).sqrt()
-}
-
 /// The share of the rebound gone after 10 trials of `set3`: `(e_1 - e_10) / (e_1 - level)`, with `e_10` the
 /// mean of trials 9-11, the level the mean of trials 21-40; 1 when there is no rebound above the level.
 pub fn rebound_recovered_share(set3: &[f64]) -> f64 {
@@ -243,7 +241,7 @@ pub fn statistics(control: &[SessionRecord], assisted: &[SessionRecord]) -> Vec<
         out.extend([1, 2].map(|s| finite_mean(imp(m, s))));
     }
     for m in [&mc, &ma] {
-        out.extend([1, 2].map(|s| sd(imp(m, s).into_iter())));
+        out.extend([1, 2].map(|s| finite_sd(imp(m, s))));
     }
     // Capped at the target: "at least half way back" (see STATISTICS).
     out.push(rebound_recovered_share(&curve(assisted)[2 * SET..]).min(STATISTICS[8].paper));
@@ -329,6 +327,12 @@ pub fn run(
         }
     }
     let t = two_way_anova(&y, &a, &b)?;
+    let pairs = |m: &[[f64; 3]]| {
+        m.iter()
+            .map(|s| [s[0] - s[1], s[0] - s[2]])
+            .collect::<Vec<_>>()
+    };
+    let six_subjects = six_subject_checks(seed, &pairs(&kc), &pairs(&ka))?;
     let miss = |g: &[SessionRecord]| {
         std::array::from_fn(|s| {
             finite_mean(g.iter().flat_map(|r| {
@@ -397,6 +401,7 @@ pub fn run(
             set: [t.b.f, t.b.p],
             interaction: [t.ab.f, t.ab.p],
         },
+        six_subjects,
     })
 }
 

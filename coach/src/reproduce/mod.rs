@@ -6,6 +6,7 @@
 
 pub mod ball_return;
 pub mod coaching;
+pub mod six_subjects;
 pub mod vra;
 
 use crate::rollout::{rollouts, SessionRecord};

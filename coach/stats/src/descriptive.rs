@@ -2,6 +2,7 @@
 //! learning curve (mean and interval per trial over learners).
 
 use statrs::distribution::{ContinuousCDF, StudentsT};
+use statrs::statistics::Statistics;
 
 use super::check::{err, level as check_level, samples};
 use crate::Result;
@@ -18,6 +19,26 @@ pub fn sample_sd(x: &[f64]) -> Result<f64> {
     let m = x.iter().sum::<f64>() / x.len() as f64;
     let ss: f64 = x.iter().map(|v| (v - m) * (v - m)).sum();
     Ok((ss / (x.len() - 1) as f64).sqrt())
+}
+
+/// Pearson's product-moment correlation of `x` and `y` (the same length, at least 2 finite values each, neither
+/// constant), as R's `cor(x, y)` gives; covariance and SDs from `statrs`.
+pub fn pearson(x: &[f64], y: &[f64]) -> Result<f64> {
+    samples("x", x, 2)?;
+    samples("y", y, 2)?;
+    if x.len() != y.len() {
+        return Err(err(
+            "y",
+            format!("has {} values; x has {}", y.len(), x.len()),
+        ));
+    }
+    let (sx, sy) = (x.std_dev(), y.std_dev());
+    for (name, s) in [("x", sx), ("y", sy)] {
+        if s == 0.0 || !s.is_finite() {
+            return Err(err(name, "is constant; the correlation is undefined"));
+        }
+    }
+    Ok(x.covariance(y) / (sx * sy))
 }
 
 /// Standard error of the mean of `x`, `sd / sqrt(n)` (at least 2 finite values).
@@ -194,6 +215,17 @@ mod tests {
         assert!((ci.lower - 0.8976775).abs() < 5e-8 && (ci.upper - 3.7623225).abs() < 5e-8);
         assert!((mean(&SLEEP_1).unwrap() - 0.75).abs() < 1e-12);
         assert!((standard_error(&SLEEP_1).unwrap() - 0.5657345).abs() < 5e-8);
+    }
+
+    #[test]
+    fn pearson_matches_r_cor_on_sleep() {
+        // R: cor(sleep$extra[1:10], sleep$extra[11:20]) = 0.7951702.
+        let r = pearson(&SLEEP_1, &SLEEP_2).unwrap();
+        assert!((r - 0.7951702).abs() < 5e-8, "{r}");
+        assert!((pearson(&SLEEP_2, &SLEEP_1).unwrap() - r).abs() < 1e-15);
+        let e = pearson(&SLEEP_1, &[1.0; 10]).unwrap_err().to_string();
+        assert!(e.starts_with("y:") && e.contains("constant"), "{e}");
+        assert!(pearson(&SLEEP_1, &SLEEP_2[..9]).is_err());
     }
 
     #[test]

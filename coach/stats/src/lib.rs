@@ -4,7 +4,9 @@
 //! learning curve (PV Eq. 1) fitted by Levenberg-Marquardt, two-way ANOVA with Tukey's HSD (PV paper), Wilcoxon
 //! rank-sum and signed-rank tests with Bonferroni correction (VT paper), means with Student-t intervals; for
 //! designs where every subject meets every condition, the paired comparison ([`paired`]: mean difference,
-//! signed-rank test, effect sizes) and the Friedman test ([`friedman`]).
+//! signed-rank test, effect sizes) and the Friedman test ([`friedman`]); and, to read a small published study
+//! against a large simulated one, the share of random subsamples of the study's size whose statistic falls at
+//! or beyond the published value ([`subsample_checks`]).
 //!
 //! Every function validates its input and returns an [`Error`] naming the argument for empty input, NaN or
 //! infinite values, too few samples or an unbalanced design. Distributions come from `statrs`, except the
@@ -32,6 +34,7 @@ mod paired;
 mod rank_null;
 mod ranks;
 mod studentized_range;
+mod subsample;
 mod tukey;
 mod wilcoxon;
 
@@ -44,11 +47,12 @@ pub use curve_fit::{
     eq1, fit_learning_curve, fit_learning_curve_at, CurveFit, FitStatus, FitSummary,
 };
 pub use descriptive::{
-    learning_curve, mean, mean_ci, mean_ci_from_moments, sample_sd, standard_error, LearningCurve,
-    MeanCi,
+    learning_curve, mean, mean_ci, mean_ci_from_moments, pearson, sample_sd, standard_error,
+    LearningCurve, MeanCi,
 };
 pub use friedman::{friedman, Friedman};
 pub use paired::{paired, Paired};
 pub use studentized_range::{ptukey, qtukey};
+pub use subsample::{subsample_checks, SubsampleCheck};
 pub use tukey::{tukey_hsd, TukeyComparison};
 pub use wilcoxon::{rank_sum, signed_rank, Alternative, PMethod, RankTest, WilcoxonOptions};

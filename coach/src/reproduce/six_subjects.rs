@@ -1,0 +1,188 @@
+//! The PV paper's Table 1 per subject, and where its six-subject statistics fall among six-learner samples of a simulated group.
+//!
+//! Table 1 of the PV paper lists each subject's improvement from set 1 to set 2 and to set 3 (group A, the
+//! control group, subjects A-F; group B, the predictive-vision group, G-L) beside the "All data" means. A
+//! statistic of six people is itself a draw: the SD of six values has a 95% interval of about 0.62-2.45 times
+//! the population's. So besides comparing a simulated group's statistic with the paper's, this module asks how
+//! often six learners drawn at random (without replacement) from the simulated group give a statistic at or
+//! below the paper's, and reports the two-sided predictive p-value. A small p says the paper's six people are
+//! unlikely to come from the simulated population; a large one says the difference is within what six people
+//! vary by.
+
+use coachgym_env::rng::{stream, Purpose};
+use coachgym_stats::{pearson, sample_sd, subsample_checks};
+use serde::Serialize;
+
+use super::ball_return::ByGroup;
+use crate::Result;
+
+/// The PV paper's Table 1, group A (control), subjects A-F: improvement (m) from set 1 to set 2 and to set 3.
+pub const PAPER_SUBJECTS_CONTROL: [[f64; 2]; 6] = [
+    [0.0135, 0.0691],
+    [0.0909, 0.0838],
+    [0.0608, 0.0507],
+    [0.0489, 0.0782],
+    [0.0802, 0.0744],
+    [0.0178, 0.0258],
+];
+
+/// The PV paper's Table 1, group B (alpha = 0.5 guidance in set 2), subjects G-L, as above.
+pub const PAPER_SUBJECTS_ASSISTED: [[f64; 2]; 6] = [
+    [0.0853, 0.0293],
+    [0.170, 0.0346],
+    [0.155, 0.0725],
+    [0.244, 0.0813],
+    [0.0379, 0.0261],
+    [0.107, 0.0758],
+];
+
+/// Six-learner samples drawn per group.
+pub const DRAWS: usize = 10_000;
+
+/// The statistics of a group's per-subject improvements, in [`group_statistics`] order.
+pub const NAMES: [&str; 6] = [
+    "improvement_set2_m",
+    "improvement_set3_m",
+    "improvement_sd_set2_m",
+    "improvement_sd_set3_m",
+    "sd_ratio_set3_to_set2",
+    "correlation_set2_set3",
+];
+
+/// [`NAMES`] as the text output prints them.
+pub const LABELS: [&str; 6] = [
+    "mean set 2 (m)",
+    "mean set 3 (m)",
+    "SD set 2 (m)",
+    "SD set 3 (m)",
+    "SD ratio set 3 / 2",
+    "corr. set 2, set 3",
+];
+
+/// One statistic of a group: the paper's value (six subjects), the simulated group's (all its learners), and
+/// where the paper's falls among six-learner samples of the simulated group.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct SixSubjectCheck {
+    /// One of [`NAMES`].
+    pub statistic: &'static str,
+    /// From the paper's Table 1 subjects.
+    pub paper: f64,
+    /// Over every learner of the simulated group with all three sets (the population value).
+    pub simulated: f64,
+    /// Share of six-learner samples whose statistic is at or below the paper's.
+    pub share_at_or_below: f64,
+    /// Two-sided predictive p-value, `min(1, 2 min(share at or below, share at or above))`.
+    pub p: f64,
+}
+
+/// Mean improvement to set 2 and set 3, their sample SDs, the SD ratio (set 3 / set 2) and the correlation of
+/// the two improvements (Pearson, the PV paper's Fig. 9), of `subjects` (`[set 2, set 3]` each); NaN where a
+/// statistic is undefined (fewer than 2 subjects, or a constant column for the correlation).
+pub fn group_statistics(subjects: &[[f64; 2]]) -> [f64; 6] {
+    let col = |s: usize| subjects.iter().map(|x| x[s]).collect::<Vec<_>>();
+    let (i2, i3) = (col(0), col(1));
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let sd = |v: &[f64]| sample_sd(v).unwrap_or(f64::NAN);
+    let (s2, s3) = (sd(&i2), sd(&i3));
+    [
+        mean(&i2),
+        mean(&i3),
+        s2,
+        s3,
+        s3 / s2,
+        pearson(&i2, &i3).unwrap_or(f64::NAN),
+    ]
+}
+
+/// The checks of both groups: `control` and `assisted` are the simulated learners' `[set 2, set 3]`
+/// improvements (learners with a set of misses only left out). The samples come from the `Resample` stream
+/// of `seed` (one per group), so the same run gives the same shares.
+pub fn checks(
+    seed: u64,
+    control: &[[f64; 2]],
+    assisted: &[[f64; 2]],
+) -> Result<ByGroup<Vec<SixSubjectCheck>>> {
+    let one = |group: u64, sim: &[[f64; 2]], paper: &[[f64; 2]; 6]| -> Result<_> {
+        let observed = group_statistics(paper);
+        let population = group_statistics(sim);
+        let mut rng = stream(seed, group, 0, Purpose::Resample);
+        let placed = subsample_checks(sim, 6, DRAWS, observed, &mut rng, group_statistics)?;
+        Ok((0..NAMES.len())
+            .map(|m| SixSubjectCheck {
+                statistic: NAMES[m],
+                paper: observed[m],
+                simulated: population[m],
+                share_at_or_below: placed[m].share_at_or_below,
+                p: placed[m].p,
+            })
+            .collect())
+    };
+    Ok(ByGroup {
+        control: one(0, control, &PAPER_SUBJECTS_CONTROL)?,
+        assisted: one(1, assisted, &PAPER_SUBJECTS_ASSISTED)?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reproduce::ball_return::{PAPER_IMPROVEMENT, PAPER_IMPROVEMENT_SD};
+
+    #[test]
+    fn table1_subjects_give_its_all_data_row_and_sds() {
+        // Table 1 prints "All data" to three significant figures; the SDs the project quotes are two.
+        for (subjects, g) in [(&PAPER_SUBJECTS_CONTROL, 0), (&PAPER_SUBJECTS_ASSISTED, 1)] {
+            let s = group_statistics(subjects);
+            for k in 0..2 {
+                let paper = PAPER_IMPROVEMENT[2 * g + k];
+                // Half a unit of the third significant figure.
+                let half_unit = 0.5 * 10f64.powi(paper.log10().floor() as i32 - 2);
+                assert!((s[k] - paper).abs() <= half_unit, "{k}: {} {paper}", s[k]);
+                let paper_sd = PAPER_IMPROVEMENT_SD[2 * g + k];
+                assert!(
+                    (s[2 + k] - paper_sd).abs() < 0.0006,
+                    "{k}: {} {paper_sd}",
+                    s[2 + k]
+                );
+            }
+        }
+        // Fig. 9's correlations: 0.58 (group A) below 0.64 (group B), as the paper says.
+        let (a, b) = (
+            group_statistics(&PAPER_SUBJECTS_CONTROL)[5],
+            group_statistics(&PAPER_SUBJECTS_ASSISTED)[5],
+        );
+        assert!(
+            (a - 0.5827).abs() < 1e-4 && (b - 0.6417).abs() < 1e-4,
+            "{a} {b}"
+        );
+    }
+
+    #[test]
+    fn a_simulated_group_like_the_paper_is_not_flagged_and_an_unlike_one_is() {
+        // The paper's own subjects, repeated, are a population whose six-samples straddle its statistics.
+        let like: Vec<[f64; 2]> = PAPER_SUBJECTS_CONTROL
+            .iter()
+            .cycle()
+            .take(60)
+            .copied()
+            .collect();
+        let far: Vec<[f64; 2]> = like.iter().map(|x| [x[0] + 0.05, x[1] + 0.05]).collect();
+        let c = checks(1, &like, &far).unwrap();
+        assert!(
+            c.control[0].p > 0.2 && c.control[1].p > 0.2,
+            "{:?}",
+            c.control
+        );
+        // Shifted by 5 cm, no six-sample mean comes near the paper's (the shift is 2 SDs of a subject).
+        assert!(
+            c.assisted[1].p < 0.01 && c.assisted[1].share_at_or_below == 0.0,
+            "{:?}",
+            c.assisted
+        );
+        assert_eq!(
+            checks(1, &like, &far).unwrap().control[3].p,
+            c.control[3].p,
+            "same seed, same shares"
+        );
+    }
+}
