@@ -101,6 +101,7 @@ pub fn nominal(preset: Preset) -> LearnerParams<FEATURES> {
                 participation: 1.0,
                 slack: 0.85,
             },
+            ..Mechanisms::default()
         },
     }
 }

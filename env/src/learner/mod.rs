@@ -24,12 +24,14 @@
 //! teaches, and a slacking learner expresses less of what it has learned), `rate_decay` (the error-learning
 //! rates fall with practice, per feature; off in every default population), `discovery` (an explicit
 //! strategy corrects part of the deviation at once, at a different trial for each learner; off in every
+//! default population), `fluctuation` (execution noise waxes and wanes over tens of trials; off in every
 //! default population).
 
 pub mod ball_return;
 mod discovery;
 mod effort;
 mod feature;
+mod fluctuation;
 mod guidance;
 mod population;
 mod rate_decay;
@@ -41,6 +43,7 @@ mod transfer;
 
 pub use effort::EffortParams;
 pub use feature::{Drive, FeatureParams, FeatureState};
+pub use fluctuation::FluctuationParams;
 pub use guidance::GuidanceParams;
 pub use population::{Population, Preset, Spread};
 pub use rate_decay::RateDecay;
@@ -64,13 +67,17 @@ pub struct Mechanisms {
     /// How effort gates guidance's information and the learner's own correction.
     #[serde(default)]
     pub guidance: GuidanceParams,
+    /// Slow fluctuations of execution noise (off by default).
+    #[serde(default)]
+    pub fluctuation: FluctuationParams,
 }
 
 impl Mechanisms {
     /// Checks every field, naming the first that is out of range.
     pub fn validate(&self) -> Result<()> {
         self.reward.validate()?;
-        self.guidance.validate()
+        self.guidance.validate()?;
+        self.fluctuation.validate()
     }
 }
 
@@ -139,6 +146,9 @@ pub struct Learner<const N: usize> {
     pub state: [FeatureState; N],
     /// Effort in `[floor, 1]`; starts at 1.
     pub effort: f64,
+    /// Log factor of the execution noise ([`FluctuationParams`]); starts at 0, stays 0 while that is off.
+    #[serde(default)]
+    pub noise_log_factor: f64,
 }
 
 /// What one trial's plan is: the deviation the learner means to execute and what it will actually execute.
@@ -159,6 +169,7 @@ impl<const N: usize> Learner<N> {
             params,
             state: [FeatureState::default(); N],
             effort: 1.0,
+            noise_log_factor: 0.0,
         }
     }
 
@@ -170,10 +181,20 @@ impl<const N: usize> Learner<N> {
         std::array::from_fn(|k| self.params.features[k].bias - e * self.state[k].total())
     }
 
+    /// The factor on execution noise from [`FluctuationParams`] (1 while it is off).
+    fn noise_factor(&self) -> f64 {
+        let f = &self.params.mechanisms.fluctuation;
+        if f.on() {
+            f.factor(self.noise_log_factor)
+        } else {
+            1.0
+        }
+    }
+
     /// Draws this trial's plan at time scale `c` (> 0), from the trial's random stream.
     pub fn plan(&self, c: f64, rng: &mut Rng) -> Plan<N> {
         let planned = self.deviation();
-        let speed = c.powf(self.params.noise_speed_exponent);
+        let speed = c.powf(self.params.noise_speed_exponent) * self.noise_factor();
         let executed = std::array::from_fn(|k| {
             let z: f64 = StandardNormal.sample(rng);
             planned[k] + z * self.params.features[k].sigma_exec * speed
@@ -232,6 +253,10 @@ impl<const N: usize> Learner<N> {
             }
         }
         self.effort = self.params.effort.next(self.effort, fb.error);
+        if m.fluctuation.on() {
+            let xi: f64 = StandardNormal.sample(rng);
+            self.noise_log_factor = m.fluctuation.next(self.noise_log_factor, xi);
+        }
     }
 }
 
