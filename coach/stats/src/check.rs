@@ -32,6 +32,22 @@ pub(crate) fn finite_all(name: &'static str, x: &[f64]) -> Result<()> {
     }
 }
 
+/// Checks that argument `name` (of length `len`) has as many values as argument `other` (of length `other_len`).
+pub(crate) fn same_length(
+    name: &'static str,
+    len: usize,
+    other: &str,
+    other_len: usize,
+) -> Result<()> {
+    if len == other_len {
+        return Ok(());
+    }
+    Err(err(
+        name,
+        format!("has {len} values but {other} has {other_len}"),
+    ))
+}
+
 /// Checks that a confidence `level` lies strictly between 0 and 1.
 pub(crate) fn level(name: &'static str, level: f64) -> Result<f64> {
     if level.is_finite() && level > 0.0 && level < 1.0 {

@@ -5,7 +5,7 @@ use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationRe
 use nalgebra::storage::Owned;
 use nalgebra::{DVector, Dyn, OMatrix, Vector3, U3};
 
-use super::check::{err, samples};
+use super::check::{err, same_length, samples};
 use crate::Result;
 
 /// Whether the optimiser met its convergence test. Not converging is an outcome, not an error: the
@@ -191,12 +191,7 @@ pub fn fit_learning_curve(e: &[f64]) -> Result<CurveFit> {
 pub fn fit_learning_curve_at(t: &[f64], e: &[f64]) -> Result<CurveFit> {
     samples("e", e, 4)?;
     samples("t", t, 4)?;
-    if t.len() != e.len() {
-        return Err(err(
-            "t",
-            format!("has {} values but e has {}", t.len(), e.len()),
-        ));
-    }
+    same_length("t", t.len(), "e", e.len())?;
     let mut distinct: Vec<f64> = t.to_vec();
     distinct.sort_by(f64::total_cmp);
     distinct.dedup();

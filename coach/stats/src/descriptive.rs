@@ -4,7 +4,7 @@
 use statrs::distribution::{ContinuousCDF, StudentsT};
 use statrs::statistics::Statistics;
 
-use super::check::{err, level as check_level, samples};
+use super::check::{err, level as check_level, same_length, samples};
 use crate::Result;
 
 /// Arithmetic mean of `x` (at least 1 finite value).
@@ -26,12 +26,7 @@ pub fn sample_sd(x: &[f64]) -> Result<f64> {
 pub fn pearson(x: &[f64], y: &[f64]) -> Result<f64> {
     samples("x", x, 2)?;
     samples("y", y, 2)?;
-    if x.len() != y.len() {
-        return Err(err(
-            "y",
-            format!("has {} values; x has {}", y.len(), x.len()),
-        ));
-    }
+    same_length("y", y.len(), "x", x.len())?;
     let (sx, sy) = (x.std_dev(), y.std_dev());
     for (name, s) in [("x", sx), ("y", sy)] {
         if s == 0.0 || !s.is_finite() {
