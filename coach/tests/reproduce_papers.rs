@@ -39,6 +39,19 @@ fn vra_rmse_reduction_control_decrease_and_time_scales_match_the_paper() {
         assert!(sd >= 0.15, "seed {seed}: block-2 SD of c {sd:.3}");
         let reach = s.share_reaching_c_one;
         assert!(reach >= 0.6, "seed {seed}: {reach:.2} reach c >= 0.99");
+        // Table 1's five subjects are plausible for five learners of group I in every statistic (lowest p
+        // seen on seeds 11, 22, 33: 0.142).
+        assert_eq!(s.five_subjects.len(), 7);
+        for c in &s.five_subjects {
+            assert!(
+                c.p >= 0.05,
+                "seed {seed}, {}: Table 1's {:.3} is implausible for five learners (sim {:.3}, p {:.3})",
+                c.statistic,
+                c.paper,
+                c.simulated,
+                c.p
+            );
+        }
     }
 }
 
@@ -123,7 +136,7 @@ fn ball_return_table_1_figures_lie_in_their_bands_and_the_washout_rebound_falls_
         // Each of those eight figures of six subjects is plausible for six learners of the simulated groups
         // (lowest p seen on seeds 11, 22, 33: 0.115). The control SD ratio and the Fig. 9 correlation are not
         // pinned here: docs/learners.md reports them as misfits (p 0.011-0.049 and 0.035-0.154).
-        let table1 = |c: &&coachgym_coach::reproduce::six_subjects::SixSubjectCheck| {
+        let table1 = |c: &&coachgym_coach::reproduce::subjects::SubjectCheck| {
             !matches!(
                 c.statistic,
                 "sd_ratio_set3_to_set2" | "correlation_set2_set3"

@@ -5,7 +5,7 @@ use clap::{Args, ValueEnum};
 
 use super::args::{whole, whole_usize};
 use super::output::{emit, outln};
-use crate::reproduce::{ball_return, coaching, six_subjects, vra, DEFAULT_LEARNERS, MAX_LEARNERS};
+use crate::reproduce::{ball_return, coaching, subjects, vra, DEFAULT_LEARNERS, MAX_LEARNERS};
 use crate::rollout::MAX_THREADS;
 
 /// The studies.
@@ -141,6 +141,31 @@ pub fn run(a: ReproduceArgs) -> crate::Result<()> {
             );
             outln!(
                 out,
+                "five-subject samples ({} draws): where Table 1's five subjects fall among five learners of group I",
+                subjects::DRAWS
+            );
+            outln!(
+                out,
+                "  {:<28} {:>9} {:>9} {:>8} {:>7}",
+                "statistic",
+                "paper",
+                "sim",
+                "share<=",
+                "p"
+            );
+            for c in &s.five_subjects {
+                outln!(
+                    out,
+                    "  {:<28} {:>9.4} {:>9.4} {:>8.3} {:>7.3}",
+                    c.statistic,
+                    c.paper,
+                    c.simulated,
+                    c.share_at_or_below,
+                    c.p
+                );
+            }
+            outln!(
+                out,
                 "RMSE p (Wilcoxon, Bonferroni x6) {}",
                 list(&s.p_by_block.rmse, 4)
             );
@@ -235,7 +260,7 @@ pub fn run(a: ReproduceArgs) -> crate::Result<()> {
             outln!(
                 out,
                 "six-subject samples ({} per group): where Table 1's six subjects fall among six learners drawn from each group",
-                six_subjects::DRAWS
+                subjects::DRAWS
             );
             outln!(
                 out,
@@ -250,7 +275,7 @@ pub fn run(a: ReproduceArgs) -> crate::Result<()> {
                 ("control", &s.six_subjects.control),
                 ("assisted", &s.six_subjects.assisted),
             ] {
-                for (c, label) in checks.iter().zip(six_subjects::LABELS) {
+                for (c, label) in checks.iter().zip(subjects::LABELS) {
                     outln!(
                         out,
                         "  {:<28} {:>9.4} {:>9.4} {:>8.3} {:>7.3}",

@@ -1,7 +1,7 @@
 //! The PV paper's experiment: 3 sets of 104 trials; the assisted group gets alpha = 0.5 guidance in set 2 only.
 
-use super::six_subjects::{checks as six_subject_checks, SixSubjectCheck};
-use super::{finite_mean, two_groups, StatisticDef};
+use super::subjects::{checks as six_subject_checks, SubjectCheck};
+use super::{finite_mean, finite_sd, two_groups, StatisticDef};
 use crate::rollout::{pool, SessionRecord};
 use crate::Result;
 use coachgym_baselines::Constant;
@@ -71,16 +71,6 @@ impl Washout {
     }
 }
 
-/// Sample SD of the finite values, NaN with fewer than 2.
-fn finite_sd<I: IntoIterator<Item = f64>>(values: I) -> f64 {
-    let v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
-    if v.len() < 2 {
-        return f64::NAN;
-    }
-    let m = v.iter().sum::<f64>() / v.len() as f64;
-    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
-}
-
 /// PV Eq. 1 fit of a group's mean learning curve in one set (m, 1/trial).
 pub type Fit = FitSummary;
 
@@ -144,7 +134,7 @@ pub struct BallReturnStudy {
     pub anova: Anova,
     /// Table 1's statistics of six subjects (means, SDs, SD ratio, the Fig. 9 correlation) placed among
     /// six-learner samples of each simulated group (learners with all three sets).
-    pub six_subjects: ByGroup<Vec<SixSubjectCheck>>,
+    pub six_subjects: ByGroup<Vec<SubjectCheck>>,
 }
 
 /// Per-learner mean error of each set (misses discarded).

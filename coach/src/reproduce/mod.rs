@@ -6,7 +6,7 @@
 
 pub mod ball_return;
 pub mod coaching;
-pub mod six_subjects;
+pub mod subjects;
 pub mod vra;
 
 use crate::rollout::{rollouts, SessionRecord};
@@ -96,4 +96,14 @@ pub(crate) fn finite_mean<I: IntoIterator<Item = f64>>(values: I) -> f64 {
     } else {
         sum / n as f64
     }
+}
+
+/// Sample SD of the finite values, NaN with fewer than 2.
+pub(crate) fn finite_sd<I: IntoIterator<Item = f64>>(values: I) -> f64 {
+    let v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
+    if v.len() < 2 {
+        return f64::NAN;
+    }
+    let m = v.iter().sum::<f64>() / v.len() as f64;
+    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
 }

@@ -1,6 +1,7 @@
 //! The VT paper's training experiment: group I trained with VRA, group II without, desired skill (0.7, 0.461).
 
-use super::{finite_mean, two_groups, StatisticDef};
+use super::subjects::{place, SubjectCheck};
+use super::{finite_mean, finite_sd, two_groups, StatisticDef};
 use crate::rollout::{pool, SessionRecord};
 use crate::Result;
 use coachgym_baselines::PolicySpec;
@@ -69,6 +70,36 @@ pub struct VraStudy {
     pub p_by_block: PValues,
     /// Share of unassisted trials whose ball reached the wall.
     pub hit_rate: ByGroup<f64>,
+    /// Table 1's five subjects (mean c in blocks 2-6, the block-2 SD of c, the share at c >= 0.99 before
+    /// block 6) placed among five-learner samples of group I (learners with c in every block).
+    pub five_subjects: Vec<SubjectCheck>,
+}
+
+/// The statistics of group I's time scales that [`VraStudy::five_subjects`] places, in [`c_statistics`] order.
+pub const C_STATISTICS: [&str; 7] = [
+    "c_block2",
+    "c_block3",
+    "c_block4",
+    "c_block5",
+    "c_block6",
+    "c_sd_block2",
+    "share_c_one_block6",
+];
+
+/// Mean c per block 2-6, the block-2 SD of c and the share with c >= 0.99 before block 6, of per-subject rows
+/// of c (blocks 2-6).
+pub fn c_statistics(rows: &[[f64; 5]]) -> [f64; 7] {
+    let column = |b: usize| rows.iter().map(|x| x[b]).collect::<Vec<f64>>();
+    let share = rows.iter().filter(|x| x[4] >= 0.99).count() as f64 / rows.len() as f64;
+    [
+        finite_mean(column(0)),
+        finite_mean(column(1)),
+        finite_mean(column(2)),
+        finite_mean(column(3)),
+        finite_mean(column(4)),
+        finite_sd(column(0)),
+        share,
+    ]
 }
 
 /// A paired within-group comparison of block 1 with block 6.
@@ -97,12 +128,6 @@ fn within(g: &[[[f64; 3]; 6]], k: usize) -> Result<WithinGroup> {
         decreased_for: x.iter().zip(&y).filter(|(a, b)| a < b).count(),
         p: t.p,
     })
-}
-
-fn sd(x: &[f64]) -> f64 {
-    let x: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
-    let m = finite_mean(x.iter().copied());
-    (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (x.len() as f64 - 1.0)).sqrt()
 }
 
 /// Corrected p-values per block.
@@ -276,12 +301,12 @@ pub fn run(
         .collect();
     let c_column = |b: usize| c_per.iter().map(|x| x[b]).collect::<Vec<f64>>();
     let time_scale_by_block = (0..5).map(|b| finite_mean(c_column(b))).collect();
-    let time_scale_sd_by_block = (0..5).map(|b| sd(&c_column(b))).collect();
+    let time_scale_sd_by_block = (0..5).map(|b| finite_sd(c_column(b))).collect();
     let share_reaching_c_one =
         c_per.iter().filter(|x| x[4] >= 0.99).count() as f64 / c_per.len().max(1) as f64;
     let paper_column = |b: usize| PAPER_TABLE1.iter().map(|s| s[b]).collect::<Vec<f64>>();
     let paper_time_scale_by_block = (0..5).map(|b| finite_mean(paper_column(b))).collect();
-    let paper_time_scale_sd_by_block = (0..5).map(|b| sd(&paper_column(b))).collect();
+    let paper_time_scale_sd_by_block = (0..5).map(|b| finite_sd(paper_column(b))).collect();
     let hit_rate = |g: &[crate::rollout::SessionRecord]| {
         finite_mean(g.iter().flat_map(|r| {
             BLOCK_STARTS.iter().flat_map(move |&s| {
@@ -291,6 +316,18 @@ pub fn run(
             })
         }))
     };
+    let complete: Vec<[f64; 5]> = c_per
+        .iter()
+        .filter(|x| x.iter().all(|v| v.is_finite()))
+        .copied()
+        .collect();
+    let five_subjects = place(
+        (seed, 0),
+        &complete,
+        &PAPER_TABLE1,
+        C_STATISTICS,
+        c_statistics,
+    )?;
     Ok(VraStudy {
         seed,
         learners,
@@ -323,5 +360,22 @@ pub fn run(
             vra: hit_rate(&vra),
             control: hit_rate(&control),
         },
+
+        five_subjects,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn c_statistics_of_table1_give_its_means_sd_and_five_of_five_at_c_one() {
+        let s = c_statistics(&PAPER_TABLE1);
+        for (b, paper) in [1.0106, 0.9436, 0.9938, 1.0042, 1.0164].iter().enumerate() {
+            assert!((s[b] - paper).abs() < 1e-12, "block {}: {}", b + 2, s[b]);
+        }
+        assert!((s[5] - 0.2147).abs() < 1e-4, "block-2 SD {}", s[5]);
+        assert_eq!(s[6], 1.0, "every subject at c >= 0.99 before block 6");
+    }
 }

@@ -1,4 +1,4 @@
-//! The PV paper's Table 1 per subject, and where its six-subject statistics fall among six-learner samples of a simulated group.
+//! The PV paper's Table 1 per subject, and where a paper's small-group statistics fall among same-sized samples of a simulated group.
 //!
 //! Table 1 of the PV paper lists each subject's improvement from set 1 to set 2 and to set 3 (group A, the
 //! control group, subjects A-F; group B, the predictive-vision group, G-L) beside the "All data" means. A
@@ -7,7 +7,7 @@
 //! often six learners drawn at random (without replacement) from the simulated group give a statistic at or
 //! below the paper's, and reports the two-sided predictive p-value. A small p says the paper's six people are
 //! unlikely to come from the simulated population; a large one says the difference is within what six people
-//! vary by.
+//! vary by. [`place`] does the same for any paper's subjects (the VT paper's five in `vra.rs`).
 
 use coachgym_env::rng::{stream, Purpose};
 use coachgym_stats::{pearson, sample_sd, subsample_checks};
@@ -36,7 +36,7 @@ pub const PAPER_SUBJECTS_ASSISTED: [[f64; 2]; 6] = [
     [0.107, 0.0758],
 ];
 
-/// Six-learner samples drawn per group.
+/// Samples drawn per group.
 pub const DRAWS: usize = 10_000;
 
 /// The statistics of a group's per-subject improvements, in [`group_statistics`] order.
@@ -59,20 +59,51 @@ pub const LABELS: [&str; 6] = [
     "corr. set 2, set 3",
 ];
 
-/// One statistic of a group: the paper's value (six subjects), the simulated group's (all its learners), and
-/// where the paper's falls among six-learner samples of the simulated group.
+/// One statistic of a paper's small group: the paper's value (its subjects), the simulated group's (all its
+/// learners), and where the paper's falls among samples of as many learners from the simulated group.
 #[derive(Debug, Clone, Copy, Serialize)]
-pub struct SixSubjectCheck {
-    /// One of [`NAMES`].
+pub struct SubjectCheck {
+    /// The statistic's name.
     pub statistic: &'static str,
-    /// From the paper's Table 1 subjects.
+    /// From the paper's subjects.
     pub paper: f64,
-    /// Over every learner of the simulated group with all three sets (the population value).
+    /// Over every learner of the simulated group (the population value).
     pub simulated: f64,
-    /// Share of six-learner samples whose statistic is at or below the paper's.
+    /// Share of the samples whose statistic is at or below the paper's.
     pub share_at_or_below: f64,
     /// Two-sided predictive p-value, `min(1, 2 min(share at or below, share at or above))`.
     pub p: f64,
+}
+
+/// Places the paper's subjects among [`DRAWS`] samples of `paper.len()` learners of `simulated` (without
+/// replacement, from the `Resample` stream of `(seed, key)`), statistic by statistic.
+pub fn place<T: Copy, const M: usize>(
+    (seed, key): (u64, u64),
+    simulated: &[T],
+    paper: &[T],
+    names: [&'static str; M],
+    statistics: fn(&[T]) -> [f64; M],
+) -> Result<Vec<SubjectCheck>> {
+    let observed = statistics(paper);
+    let population = statistics(simulated);
+    let mut rng = stream(seed, key, 0, Purpose::Resample);
+    let placed = subsample_checks(
+        simulated,
+        paper.len(),
+        DRAWS,
+        observed,
+        &mut rng,
+        statistics,
+    )?;
+    Ok((0..M)
+        .map(|m| SubjectCheck {
+            statistic: names[m],
+            paper: observed[m],
+            simulated: population[m],
+            share_at_or_below: placed[m].share_at_or_below,
+            p: placed[m].p,
+        })
+        .collect())
 }
 
 /// Mean improvement to set 2 and set 3, their sample SDs, the SD ratio (set 3 / set 2) and the correlation of
@@ -95,31 +126,28 @@ pub fn group_statistics(subjects: &[[f64; 2]]) -> [f64; 6] {
 }
 
 /// The checks of both groups: `control` and `assisted` are the simulated learners' `[set 2, set 3]`
-/// improvements (learners with a set of misses only left out). The samples come from the `Resample` stream
-/// of `seed` (one per group), so the same run gives the same shares.
+/// improvements (learners with a set of misses only left out), each group sampled from its own stream of
+/// `seed`, so the same run gives the same shares.
 pub fn checks(
     seed: u64,
     control: &[[f64; 2]],
     assisted: &[[f64; 2]],
-) -> Result<ByGroup<Vec<SixSubjectCheck>>> {
-    let one = |group: u64, sim: &[[f64; 2]], paper: &[[f64; 2]; 6]| -> Result<_> {
-        let observed = group_statistics(paper);
-        let population = group_statistics(sim);
-        let mut rng = stream(seed, group, 0, Purpose::Resample);
-        let placed = subsample_checks(sim, 6, DRAWS, observed, &mut rng, group_statistics)?;
-        Ok((0..NAMES.len())
-            .map(|m| SixSubjectCheck {
-                statistic: NAMES[m],
-                paper: observed[m],
-                simulated: population[m],
-                share_at_or_below: placed[m].share_at_or_below,
-                p: placed[m].p,
-            })
-            .collect())
-    };
+) -> Result<ByGroup<Vec<SubjectCheck>>> {
     Ok(ByGroup {
-        control: one(0, control, &PAPER_SUBJECTS_CONTROL)?,
-        assisted: one(1, assisted, &PAPER_SUBJECTS_ASSISTED)?,
+        control: place(
+            (seed, 0),
+            control,
+            &PAPER_SUBJECTS_CONTROL,
+            NAMES,
+            group_statistics,
+        )?,
+        assisted: place(
+            (seed, 1),
+            assisted,
+            &PAPER_SUBJECTS_ASSISTED,
+            NAMES,
+            group_statistics,
+        )?,
     })
 }
 
