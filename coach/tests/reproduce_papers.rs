@@ -134,8 +134,9 @@ fn ball_return_table_1_figures_lie_in_their_bands_and_the_washout_rebound_falls_
             );
         }
         // Each of those eight figures of six subjects is plausible for six learners of the simulated groups
-        // (lowest p seen on seeds 11, 22, 33: 0.115). The control SD ratio and the Fig. 9 correlation are not
-        // pinned here: docs/learners.md reports them as misfits (p 0.011-0.049 and 0.035-0.154).
+        // (lowest p seen on seeds 11, 22, 33: 0.115). The SD ratio and the Fig. 9 correlation are not
+        // pinned here, in either group: docs/learners.md reports the control group's as misfits (p 0.011-0.049
+        // and 0.035-0.154).
         let table1 = |c: &&coachgym_coach::reproduce::subjects::SubjectCheck| {
             !matches!(
                 c.statistic,

@@ -23,7 +23,7 @@ pub enum Purpose {
     Camera = 4,
     /// The probe trial the progress reward runs on a copy of the learner.
     Probe = 5,
-    /// Resampling simulated learners after a run (the PV paper's six-subject samples in `reproduce`).
+    /// Resampling simulated learners after a run (the papers' per-subject samples in `reproduce`).
     Resample = 6,
 }
 

@@ -46,6 +46,43 @@ pub struct ReproduceArgs {
     pub json: bool,
 }
 
+/// A paper's subjects placed among samples of simulated learners ([`subjects::place`]): a title, then one
+/// row per statistic, or a note when the groups were too small to sample.
+fn subject_table<'a>(
+    out: &mut String,
+    title: &str,
+    rows: impl Iterator<Item = (String, &'a subjects::SubjectCheck)>,
+) {
+    outln!(out, "{title} ({} draws a group)", subjects::DRAWS);
+    outln!(
+        out,
+        "  {:<28} {:>9} {:>9} {:>8} {:>7}",
+        "statistic",
+        "paper",
+        "sim",
+        "share<=",
+        "p"
+    );
+    let mut any = false;
+    for (label, c) in rows {
+        any = true;
+        outln!(
+            out,
+            "  {label:<28} {:>9.4} {:>9.4} {:>8.3} {:>7.3}",
+            c.paper,
+            c.simulated,
+            c.share_at_or_below,
+            c.p
+        );
+    }
+    if !any {
+        outln!(
+            out,
+            "  (fewer learners than the paper's subjects: no samples)"
+        );
+    }
+}
+
 fn list(v: &[f64], digits: usize) -> String {
     v.iter()
         .map(|x| format!("{x:.digits$}"))
@@ -139,31 +176,11 @@ pub fn run(a: ReproduceArgs) -> crate::Result<()> {
                 "c >= 0.99 before block 6: {:.0}% of group I",
                 100.0 * s.share_reaching_c_one
             );
-            outln!(
-                out,
-                "five-subject samples ({} draws): where Table 1's five subjects fall among five learners of group I",
-                subjects::DRAWS
+            subject_table(
+                &mut out,
+                "five-subject samples: where Table 1's five subjects fall among five learners of group I",
+                s.five_subjects.iter().map(|c| (c.statistic.to_string(), c)),
             );
-            outln!(
-                out,
-                "  {:<28} {:>9} {:>9} {:>8} {:>7}",
-                "statistic",
-                "paper",
-                "sim",
-                "share<=",
-                "p"
-            );
-            for c in &s.five_subjects {
-                outln!(
-                    out,
-                    "  {:<28} {:>9.4} {:>9.4} {:>8.3} {:>7.3}",
-                    c.statistic,
-                    c.paper,
-                    c.simulated,
-                    c.share_at_or_below,
-                    c.p
-                );
-            }
             outln!(
                 out,
                 "RMSE p (Wilcoxon, Bonferroni x6) {}",
@@ -257,36 +274,22 @@ pub fn run(a: ReproduceArgs) -> crate::Result<()> {
             let t = &s.anova;
             outln!(out, "ANOVA on improvements: group F {:.2} p {:.3}; set F {:.2} p {:.3}; interaction F {:.2} p {:.3}",
                 t.group[0], t.group[1], t.set[0], t.set[1], t.interaction[0], t.interaction[1]);
-            outln!(
-                out,
-                "six-subject samples ({} per group): where Table 1's six subjects fall among six learners drawn from each group",
-                subjects::DRAWS
-            );
-            outln!(
-                out,
-                "  {:<28} {:>9} {:>9} {:>8} {:>7}",
-                "statistic",
-                "paper",
-                "sim",
-                "share<=",
-                "p"
-            );
-            for (group, checks) in [
+            let rows = [
                 ("control", &s.six_subjects.control),
                 ("assisted", &s.six_subjects.assisted),
-            ] {
-                for (c, label) in checks.iter().zip(subjects::LABELS) {
-                    outln!(
-                        out,
-                        "  {:<28} {:>9.4} {:>9.4} {:>8.3} {:>7.3}",
-                        format!("{group} {label}"),
-                        c.paper,
-                        c.simulated,
-                        c.share_at_or_below,
-                        c.p
-                    );
-                }
-            }
+            ]
+            .into_iter()
+            .flat_map(|(group, checks)| {
+                checks
+                    .iter()
+                    .zip(subjects::LABELS)
+                    .map(move |(c, label)| (format!("{group} {label}"), c))
+            });
+            subject_table(
+                &mut out,
+                "six-subject samples: where Table 1's six subjects fall among six learners of each group",
+                rows,
+            );
         }
         Study::BallReturnCoaching | Study::TargetHittingCoaching => {
             let s = if a.study == Study::BallReturnCoaching {

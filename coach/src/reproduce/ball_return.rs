@@ -1,7 +1,7 @@
 //! The PV paper's experiment: 3 sets of 104 trials; the assisted group gets alpha = 0.5 guidance in set 2 only.
 
 use super::subjects::{checks as six_subject_checks, SubjectCheck};
-use super::{finite_mean, finite_sd, two_groups, StatisticDef};
+use super::{complete, finite_mean, finite_sd, two_groups, StatisticDef};
 use crate::rollout::{pool, SessionRecord};
 use crate::Result;
 use coachgym_baselines::Constant;
@@ -298,12 +298,6 @@ pub fn run(
 
     // ANOVA: factor A group (0 control, 1 assisted), factor B set (0: set 2, 1: set 3); learners with a
     // missing set (all misses) are left out of both cells to keep the design balanced.
-    let complete = |m: &[[f64; 3]]| {
-        m.iter()
-            .filter(|s| s.iter().all(|x| x.is_finite()))
-            .copied()
-            .collect::<Vec<_>>()
-    };
     let (kc, ka) = (complete(&mc), complete(&ma));
     let n = kc.len().min(ka.len());
     let (mut y, mut a, mut b) = (Vec::new(), Vec::new(), Vec::new());

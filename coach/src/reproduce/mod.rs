@@ -98,12 +98,16 @@ pub(crate) fn finite_mean<I: IntoIterator<Item = f64>>(values: I) -> f64 {
     }
 }
 
-/// Sample SD of the finite values, NaN with fewer than 2.
+/// Sample SD of the finite values (`coachgym_stats::sample_sd`), NaN with fewer than 2.
 pub(crate) fn finite_sd<I: IntoIterator<Item = f64>>(values: I) -> f64 {
     let v: Vec<f64> = values.into_iter().filter(|x| x.is_finite()).collect();
-    if v.len() < 2 {
-        return f64::NAN;
-    }
-    let m = v.iter().sum::<f64>() / v.len() as f64;
-    (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+    coachgym_stats::sample_sd(&v).unwrap_or(f64::NAN)
+}
+
+/// The rows of `rows` whose every value is finite (learners measured in every set or block).
+pub(crate) fn complete<const K: usize>(rows: &[[f64; K]]) -> Vec<[f64; K]> {
+    rows.iter()
+        .filter(|r| r.iter().all(|x| x.is_finite()))
+        .copied()
+        .collect()
 }

@@ -2,18 +2,19 @@
 //!
 //! Table 1 of the PV paper lists each subject's improvement from set 1 to set 2 and to set 3 (group A, the
 //! control group, subjects A-F; group B, the predictive-vision group, G-L) beside the "All data" means. A
-//! statistic of six people is itself a draw: the SD of six values has a 95% interval of about 0.62-2.45 times
-//! the population's. So besides comparing a simulated group's statistic with the paper's, this module asks how
+//! statistic of six people is itself a draw: the SD of six values falls within 0.41-1.60 times the
+//! population's SD (95%, chi-squared with 5 degrees of freedom). So besides comparing a simulated group's statistic with the paper's, this module asks how
 //! often six learners drawn at random (without replacement) from the simulated group give a statistic at or
 //! below the paper's, and reports the two-sided predictive p-value. A small p says the paper's six people are
 //! unlikely to come from the simulated population; a large one says the difference is within what six people
 //! vary by. [`place`] does the same for any paper's subjects (the VT paper's five in `vra.rs`).
 
 use coachgym_env::rng::{stream, Purpose};
-use coachgym_stats::{pearson, sample_sd, subsample_checks};
+use coachgym_stats::{pearson, subsample_checks};
 use serde::Serialize;
 
 use super::ball_return::ByGroup;
+use super::{finite_mean, finite_sd};
 use crate::Result;
 
 /// The PV paper's Table 1, group A (control), subjects A-F: improvement (m) from set 1 to set 2 and to set 3.
@@ -67,7 +68,7 @@ pub struct SubjectCheck {
     pub statistic: &'static str,
     /// From the paper's subjects.
     pub paper: f64,
-    /// Over every learner of the simulated group (the population value).
+    /// Over every learner of the simulated group with complete data (the population value).
     pub simulated: f64,
     /// Share of the samples whose statistic is at or below the paper's.
     pub share_at_or_below: f64,
@@ -76,7 +77,8 @@ pub struct SubjectCheck {
 }
 
 /// Places the paper's subjects among [`DRAWS`] samples of `paper.len()` learners of `simulated` (without
-/// replacement, from the `Resample` stream of `(seed, key)`), statistic by statistic.
+/// replacement, from the `Resample` stream of `(seed, key)`), statistic by statistic. Empty when `simulated`
+/// has fewer learners than the paper has subjects (a study run with `--learners` below that).
 pub fn place<T: Copy, const M: usize>(
     (seed, key): (u64, u64),
     simulated: &[T],
@@ -84,6 +86,9 @@ pub fn place<T: Copy, const M: usize>(
     names: [&'static str; M],
     statistics: fn(&[T]) -> [f64; M],
 ) -> Result<Vec<SubjectCheck>> {
+    if simulated.len() < paper.len() {
+        return Ok(Vec::new());
+    }
     let observed = statistics(paper);
     let population = statistics(simulated);
     let mut rng = stream(seed, key, 0, Purpose::Resample);
@@ -112,12 +117,10 @@ pub fn place<T: Copy, const M: usize>(
 pub fn group_statistics(subjects: &[[f64; 2]]) -> [f64; 6] {
     let col = |s: usize| subjects.iter().map(|x| x[s]).collect::<Vec<_>>();
     let (i2, i3) = (col(0), col(1));
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    let sd = |v: &[f64]| sample_sd(v).unwrap_or(f64::NAN);
-    let (s2, s3) = (sd(&i2), sd(&i3));
+    let (s2, s3) = (finite_sd(i2.iter().copied()), finite_sd(i3.iter().copied()));
     [
-        mean(&i2),
-        mean(&i3),
+        finite_mean(i2.iter().copied()),
+        finite_mean(i3.iter().copied()),
         s2,
         s3,
         s3 / s2,
@@ -194,23 +197,41 @@ mod tests {
             .take(60)
             .copied()
             .collect();
+        let place_control = |sim: &[[f64; 2]]| {
+            place(
+                (1, 0),
+                sim,
+                &PAPER_SUBJECTS_CONTROL,
+                NAMES,
+                group_statistics,
+            )
+            .unwrap()
+        };
+        let c = place_control(&like);
+        assert!(c[0].p > 0.2 && c[1].p > 0.2, "{c:?}");
+        // Shifted up by 5 cm (about 2 SDs of a subject), every six-sample mean lies above the paper's.
         let far: Vec<[f64; 2]> = like.iter().map(|x| [x[0] + 0.05, x[1] + 0.05]).collect();
-        let c = checks(1, &like, &far).unwrap();
-        assert!(
-            c.control[0].p > 0.2 && c.control[1].p > 0.2,
-            "{:?}",
-            c.control
-        );
-        // Shifted by 5 cm, no six-sample mean comes near the paper's (the shift is 2 SDs of a subject).
-        assert!(
-            c.assisted[1].p < 0.01 && c.assisted[1].share_at_or_below == 0.0,
-            "{:?}",
-            c.assisted
-        );
-        assert_eq!(
-            checks(1, &like, &far).unwrap().control[3].p,
-            c.control[3].p,
-            "same seed, same shares"
-        );
+        let f = place_control(&far);
+        for m in &f[..2] {
+            assert!(m.share_at_or_below == 0.0 && m.p == 0.0, "{m:?}");
+        }
+        // A shift moves no SD and no correlation.
+        assert!(f[2].p > 0.2 && f[5].p > 0.2, "{f:?}");
+        assert_eq!(place_control(&like)[3].p, c[3].p, "same seed, same shares");
+    }
+
+    #[test]
+    fn fewer_learners_than_subjects_give_no_samples() {
+        let five = &PAPER_SUBJECTS_CONTROL[..5];
+        let c = place(
+            (1, 0),
+            five,
+            &PAPER_SUBJECTS_CONTROL,
+            NAMES,
+            group_statistics,
+        )
+        .unwrap();
+        assert!(c.is_empty());
+        assert_eq!(checks(1, five, five).unwrap().assisted.len(), 0);
     }
 }

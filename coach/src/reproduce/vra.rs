@@ -1,7 +1,7 @@
 //! The VT paper's training experiment: group I trained with VRA, group II without, desired skill (0.7, 0.461).
 
 use super::subjects::{place, SubjectCheck};
-use super::{finite_mean, finite_sd, two_groups, StatisticDef};
+use super::{complete, finite_mean, finite_sd, two_groups, StatisticDef};
 use crate::rollout::{pool, SessionRecord};
 use crate::Result;
 use coachgym_baselines::PolicySpec;
@@ -300,10 +300,10 @@ pub fn run(
         .map(|r| std::array::from_fn(|b| c_before(r, b + 1)))
         .collect();
     let c_column = |b: usize| c_per.iter().map(|x| x[b]).collect::<Vec<f64>>();
-    let time_scale_by_block = (0..5).map(|b| finite_mean(c_column(b))).collect();
+    let all = c_statistics(&c_per);
+    let time_scale_by_block = all[..5].to_vec();
     let time_scale_sd_by_block = (0..5).map(|b| finite_sd(c_column(b))).collect();
-    let share_reaching_c_one =
-        c_per.iter().filter(|x| x[4] >= 0.99).count() as f64 / c_per.len().max(1) as f64;
+    let share_reaching_c_one = all[6];
     let paper_column = |b: usize| PAPER_TABLE1.iter().map(|s| s[b]).collect::<Vec<f64>>();
     let paper_time_scale_by_block = (0..5).map(|b| finite_mean(paper_column(b))).collect();
     let paper_time_scale_sd_by_block = (0..5).map(|b| finite_sd(paper_column(b))).collect();
@@ -316,14 +316,9 @@ pub fn run(
             })
         }))
     };
-    let complete: Vec<[f64; 5]> = c_per
-        .iter()
-        .filter(|x| x.iter().all(|v| v.is_finite()))
-        .copied()
-        .collect();
     let five_subjects = place(
         (seed, 0),
-        &complete,
+        &complete(&c_per),
         &PAPER_TABLE1,
         C_STATISTICS,
         c_statistics,

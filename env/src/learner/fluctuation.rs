@@ -6,11 +6,13 @@ use crate::{in_range, Result};
 
 /// Slow fluctuations of execution noise: the log noise factor `u` follows a stationary AR(1),
 /// `u <- rho u + sqrt(1 - rho^2) sd xi`, `rho = exp(-1 / trials)`, `xi ~ N(0, 1)` from the trial's stream,
-/// and a trial's execution noise is `sigma exp(u - sd^2 / 2)`, so its mean over trials stays `sigma`.
+/// starting at `start` (which a population draws per learner from `N(0, sd^2)`, so the process is stationary
+/// from the first trial), and a trial's execution noise is `sigma exp(u - sd^2 / 2)`, so its mean over
+/// trials stays `sigma`.
 ///
 /// People's trial-to-trial performance is not independent noise around a learning curve: it wanders
-/// slowly, with long-range correlations (Gilden 2001; Slifkin & Newell 1998), as attention and arousal
-/// change over minutes. A learner's set means then differ by more than its learning, and by about as much in
+/// slowly (Slifkin & Newell 1998), with correlations that reach over hundreds of trials (Gilden 2001), as
+/// attention and arousal change over minutes; an AR(1) is the short-range stand-in for that wandering. A learner's set means then differ by more than its learning, and by about as much in
 /// a late set as in an early one, unlike a drift of the plan, which grows over the session. Off (`sd = 0`)
 /// in every default population.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -22,6 +24,10 @@ pub struct FluctuationParams {
     /// Time constant of `u`, trials, in `[1, 10000]`. Default 30.
     #[serde(default = "default_trials")]
     pub trials: f64,
+    /// `u` at the learner's first trial, in `[-20, 20]`. Default 0; a population draws it per learner from
+    /// `N(0, sd^2)`.
+    #[serde(default)]
+    pub start: f64,
 }
 
 fn default_trials() -> f64 {
@@ -33,15 +39,17 @@ impl Default for FluctuationParams {
         Self {
             sd: 0.0,
             trials: default_trials(),
+            start: 0.0,
         }
     }
 }
 
 impl FluctuationParams {
-    /// Checks both fields, naming the first out of range.
+    /// Checks every field, naming the first out of range.
     pub fn validate(&self) -> Result<()> {
         in_range("mechanisms.fluctuation.sd", self.sd, 0.0, 2.0)?;
         in_range("mechanisms.fluctuation.trials", self.trials, 1.0, 10_000.0)?;
+        in_range("mechanisms.fluctuation.start", self.start, -20.0, 20.0)?;
         Ok(())
     }
 
@@ -69,13 +77,14 @@ mod tests {
     use crate::rng::{stream, Purpose};
     use rand_distr::{Distribution, StandardNormal};
 
-    /// The signature effect: `u` keeps the stationary SD it is given and stays correlated over about
-    /// `trials` trials, so the noise of a 100-trial block's mean does not shrink as independent noise would.
+    /// The signature effect: `u` keeps the stationary SD it is given, stays correlated over about `trials`
+    /// trials, and the noise factor averages 1.
     #[test]
     fn the_log_noise_factor_is_stationary_and_slow() {
         let f = FluctuationParams {
             sd: 0.3,
             trials: 30.0,
+            start: 0.0,
         };
         let mut rng = stream(1, 0, 0, Purpose::Trial);
         let mut u = 0.0;
@@ -110,9 +119,10 @@ mod tests {
         );
         let off = FluctuationParams::default();
         assert!(!off.on() && off.next(0.0, 1.5) == 0.0);
+        assert!(FluctuationParams { sd: 3.0, ..f }.validate().is_err());
         assert!(FluctuationParams {
-            sd: 3.0,
-            trials: 30.0
+            start: f64::NAN,
+            ..f
         }
         .validate()
         .is_err());

@@ -146,7 +146,8 @@ pub struct Learner<const N: usize> {
     pub state: [FeatureState; N],
     /// Effort in `[floor, 1]`; starts at 1.
     pub effort: f64,
-    /// Log factor of the execution noise ([`FluctuationParams`]); starts at 0, stays 0 while that is off.
+    /// Log factor of the execution noise ([`FluctuationParams`]); starts at its `start`, unused while it is
+    /// off.
     #[serde(default)]
     pub noise_log_factor: f64,
 }
@@ -169,7 +170,7 @@ impl<const N: usize> Learner<N> {
             params,
             state: [FeatureState::default(); N],
             effort: 1.0,
-            noise_log_factor: 0.0,
+            noise_log_factor: params.mechanisms.fluctuation.start,
         }
     }
 
@@ -282,6 +283,42 @@ mod tests {
             noise_speed_exponent: 1.0,
             mechanisms: Mechanisms::default(),
         }
+    }
+
+    /// Regression guard for the default populations: with fluctuation off, a trial's plan and update draw
+    /// exactly what they drew before it existed (one normal for the plan and one for the update, per
+    /// feature); with it on, the update draws one more and the noise factor moves.
+    #[test]
+    fn fluctuation_off_draws_nothing_and_on_moves_the_noise_factor() {
+        let run = |p: LearnerParams<1>| {
+            let mut l = Learner::new(p);
+            let mut rng = stream(3, 0, 0, Purpose::Trial);
+            let plan = l.plan(1.0, &mut rng);
+            l.learn(&plan, &plan.executed, &plan.executed, 0.1, 1.0, &mut rng);
+            (l, rand::Rng::random::<u64>(&mut rng))
+        };
+        let mut reference = stream(3, 0, 0, Purpose::Trial);
+        for _ in 0..2 {
+            let _: f64 = StandardNormal.sample(&mut reference);
+        }
+        let (off, next) = run(params());
+        assert_eq!(next, rand::Rng::random::<u64>(&mut reference));
+        assert_eq!(off.noise_log_factor, 0.0);
+        let mut on = params();
+        on.features[0].sigma_exec = 0.05;
+        on.mechanisms.fluctuation = FluctuationParams {
+            sd: 0.5,
+            trials: 30.0,
+            start: 0.2,
+        };
+        assert_eq!(
+            Learner::new(on).noise_log_factor,
+            0.2,
+            "starts at its start"
+        );
+        let (l, next_on) = run(on);
+        assert_ne!(next_on, next);
+        assert!(l.noise_log_factor != 0.2);
     }
 
     /// Practice without help: the error the learner senses is what it executed, and it learns it away.

@@ -145,6 +145,12 @@ impl<const N: usize> Population<N> {
         }
         out.effort.gain *= effort;
         out.guidance_acceptance = 1.0 - ((1.0 - out.guidance_acceptance) * effort).min(1.0);
+        // Drawn last and only when on, so the populations without it draw exactly as before.
+        let f = &mut out.mechanisms.fluctuation;
+        if f.on() {
+            let z: f64 = StandardNormal.sample(&mut rng);
+            f.start = f.sd * z;
+        }
         out
     }
 }
