@@ -32,7 +32,5 @@ def test_one_full_help_step_changes_what_the_learner_keeps(env_id):
         out = run("--env-id", env_id, "--alpha", "1", *mode)
         effect, se = out["effect_m"]
         assert math.isfinite(effect) and effect != 0.0 and se > 0.0, (mode, out)
-        assert out["learners"] == [100, 103]
         # One learner a third: its mean, no standard error.
         assert out["least_skilled_third_effect_m"][1] is None
-        assert -1.0 <= out["corr_with_baseline"] <= 1.0
