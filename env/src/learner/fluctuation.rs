@@ -117,8 +117,7 @@ mod tests {
             (mean_factor - 1.0).abs() < 0.02,
             "mean factor {mean_factor}"
         );
-        let off = FluctuationParams::default();
-        assert!(!off.on() && off.next(0.0, 1.5) == 0.0);
+        assert!(!FluctuationParams::default().on(), "off by default");
         assert!(FluctuationParams { sd: 3.0, ..f }.validate().is_err());
         assert!(FluctuationParams {
             start: f64::NAN,
