@@ -56,7 +56,7 @@ pub struct FeatureParams {
     pub discovery: f64,
 }
 
-fn is_zero(x: &f64) -> bool {
+pub(super) fn is_zero(x: &f64) -> bool {
     *x == 0.0
 }
 

@@ -53,6 +53,11 @@ impl FluctuationParams {
         Ok(())
     }
 
+    /// Whether these are the defaults (off), which files leave out.
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+
     /// Whether the mechanism is on.
     pub fn on(&self) -> bool {
         self.sd > 0.0

@@ -67,8 +67,8 @@ pub struct Mechanisms {
     /// How effort gates guidance's information and the learner's own correction.
     #[serde(default)]
     pub guidance: GuidanceParams,
-    /// Slow fluctuations of execution noise (off by default).
-    #[serde(default)]
+    /// Slow fluctuations of execution noise (off by default; left out of files while at its default).
+    #[serde(default, skip_serializing_if = "FluctuationParams::is_default")]
     pub fluctuation: FluctuationParams,
 }
 
@@ -147,8 +147,8 @@ pub struct Learner<const N: usize> {
     /// Effort in `[floor, 1]`; starts at 1.
     pub effort: f64,
     /// Log factor of the execution noise ([`FluctuationParams`]); starts at its `start`, unused while it is
-    /// off.
-    #[serde(default)]
+    /// off (left out of saved states while 0).
+    #[serde(default, skip_serializing_if = "feature::is_zero")]
     pub noise_log_factor: f64,
 }
 
