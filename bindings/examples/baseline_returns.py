@@ -1,12 +1,14 @@
 """Measures every baseline's mean episode return per environment and reward mode, and publishes the table.
 
     python bindings/examples/baseline_returns.py [--learners 100] [--seeds 1 2 3] [--check-seeds 11 22 33]
+        [--modes retention progress]
 
 Runs each default-sweep baseline (``coachgym sweep --print-default``) on novice learners ``0..learners`` of
 each seed, one paper-protocol session each, under every reward mode; writes the table the package ships
 (``bindings/python/coachgym/_baseline_returns.py``: each env's ``reward_threshold`` is its best baseline's
 mean under the default reward) and prints it as Markdown, with the same measure on the out-of-sample seeds
-beside it (``--check-seeds``; not used for the thresholds).
+beside it (``--check-seeds``; not used for the thresholds). ``--modes`` recomputes only those reward modes and
+keeps the others' rows from the published table (which must have the same seeds and learners).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import pathlib
 import pprint
 import time
 
-from coachgym.scores import _TASKS, baseline_returns
+from coachgym.scores import _TASKS, TABLE as PUBLISHED, baseline_returns
 
 MODES = ["retention", "progress"]
 OUT = pathlib.Path(__file__).resolve().parents[1] / "python" / "coachgym" / "_baseline_returns.py"
@@ -29,7 +31,11 @@ def main() -> None:
     ap.add_argument("--check-seeds", type=int, nargs="*", default=[11, 22, 33], help="out of sample")
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--no-write", action="store_true", help="print only")
+    ap.add_argument("--modes", nargs="+", choices=MODES, default=MODES, help="reward modes to recompute")
     a = ap.parse_args()
+    if set(a.modes) != set(MODES) and (PUBLISHED["seeds"], PUBLISHED["learners"]) != (a.seeds, a.learners):
+        ap.error(f"--modes: the published table has seeds {PUBLISHED['seeds']} and learners "
+                 f"{PUBLISHED['learners']}; recompute every mode for other ones")
     start = time.time()
     table: dict = {"seeds": a.seeds, "learners": a.learners, "returns": {}}
     lines = [
@@ -40,6 +46,9 @@ def main() -> None:
     for env_id in _TASKS:
         table["returns"][env_id] = {}
         for mode in MODES:
+            if mode not in a.modes:
+                table["returns"][env_id][mode] = PUBLISHED["returns"][env_id][mode]
+                continue
             rows = baseline_returns(env_id, seeds=a.seeds, learners=a.learners, reward=mode, threads=a.threads)
             check = (
                 baseline_returns(env_id, seeds=a.check_seeds, learners=a.learners, reward=mode, threads=a.threads)

@@ -40,6 +40,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--env-id", default="coachgym/BallReturn-v0", choices=coachgym.ENV_IDS)
     p.add_argument("--reward", default="progress", help='env reward ("progress" or "retention")')
     p.add_argument("--assist-cost", type=float, default=0.0)
+    p.add_argument("--probe-settle", type=int, default=10,
+                   help="practice trials before each progress probe (the env's probe_settle; 0: the old probe)")
     p.add_argument("--seed", type=int, default=1, help="seed of the network's initialisation and sampling")
     p.add_argument("--total-timesteps", type=int, default=200_000)
     p.add_argument("--num-envs", type=int, default=16)
@@ -214,6 +216,7 @@ def make_env(args: argparse.Namespace, num_envs: int, autoreset: str = "Disabled
         unit_actions=True,
         reward=args.reward,
         assist_cost=args.assist_cost,
+        probe_settle=args.probe_settle,
         threads=args.threads,
         population=args.population,
     )
@@ -353,6 +356,7 @@ def train(args: argparse.Namespace) -> dict[str, Any]:
     return {
         "env_id": args.env_id,
         "reward": args.reward,
+        "probe_settle": args.probe_settle,
         "timesteps": iterations * batch,
         "train_episodes": len(episode_returns),
         "train_return_first20": float(np.mean(episode_returns[:20])) if episode_returns else None,

@@ -28,6 +28,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--seed", type=int, default=11, help="population seed of the learners")
     p.add_argument("--learners", type=int, default=64, help="learners 0..N of --seed")
     p.add_argument("--threads", type=int, default=0, help="env threads (0: one per core)")
+    p.add_argument("--probe-settle", type=int, default=10, help="the env's probe_settle (0: the old probe)")
     return p.parse_args(argv)
 
 
@@ -35,7 +36,7 @@ def rollout(args: argparse.Namespace, alpha: float, c: float) -> tuple[np.ndarra
     """Per-step rewards (steps x learners) of the constant ``(alpha, c)`` and each step's trial kind."""
     cls = coachgym.BallReturnVectorEnv if "BallReturn" in args.env_id else coachgym.TargetHittingVectorEnv
     n = args.learners
-    envs = cls(n, reward="progress", threads=args.threads)
+    envs = cls(n, reward="progress", probe_settle=args.probe_settle, threads=args.threads)
     envs.reset(seed=[args.seed] * n, options={"learner": list(range(n))})
     action = np.tile([alpha, c], (n, 1))
     rewards, kinds = [], []
@@ -68,6 +69,7 @@ def by_phase(args: argparse.Namespace) -> dict[str, object]:
         "c": args.c,
         "seed": args.seed,
         "learners": n,
+        "probe_settle": args.probe_settle,
         "phase_sums_vs_no_help": phases,
         "episode_sum_vs_no_help": mean_se(d.sum(axis=0)),
         "test_phase_running_sum_range": [float(running.min()), float(running.max())],

@@ -27,14 +27,15 @@ pub struct PyEnv {
 #[pymethods]
 impl PyEnv {
     /// `Env(task, preset="novice", protocol=None, population=None, reward="retention", assist_cost=0.0,
-    /// render=False)`: `task` is `"ball-return"` or `"target-hitting"`, `protocol` a list of `(kind, trials)`
-    /// with kind `"unassisted"`, `"coached"` or `"test"` (default the task's paper's), `population` a
-    /// population file's path or JSON text, `reward` `"retention"` or `"progress"`, `assist_cost` the cost per
-    /// unit of `alpha` on coached trials (>= 0); `render` records each trial's scene for `render()` (default
-    /// off).
+    /// probe_settle=10, render=False)`: `task` is `"ball-return"` or `"target-hitting"`, `protocol` a list of
+    /// `(kind, trials)` with kind `"unassisted"`, `"coached"` or `"test"` (default the task's paper's),
+    /// `population` a population file's path or JSON text, `reward` `"retention"` or `"progress"`,
+    /// `assist_cost` the cost per unit of `alpha` on coached trials (>= 0), `probe_settle` the practice trials
+    /// before each progress probe (0-100); `render` records each trial's scene for `render()` (default off).
     #[new]
+    #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (task, preset = "novice", protocol = None, population = None, reward = "retention",
-                        assist_cost = 0.0, render = false))]
+                        assist_cost = 0.0, probe_settle = 10, render = false))]
     fn new(
         task: &str,
         preset: &str,
@@ -42,10 +43,11 @@ impl PyEnv {
         population: Option<&str>,
         reward: &str,
         assist_cost: f64,
+        probe_settle: i64,
         render: bool,
     ) -> PyResult<Self> {
         let mut options = options::env_options(task, preset, protocol.as_deref(), population)?;
-        options.reward = options::reward(reward, assist_cost)?;
+        options.reward = options::reward(reward, assist_cost, probe_settle)?;
         let mut env = options::build(&options)?;
         env.record_scenes(render);
         let log = render.then(|| SessionLog::new(env.protocol(), env.action_space()));
@@ -84,6 +86,12 @@ impl PyEnv {
     #[getter]
     fn assist_cost(&self) -> f64 {
         self.options.reward.assist_cost
+    }
+
+    /// The practice trials before each progress probe.
+    #[getter]
+    fn probe_settle(&self) -> u32 {
+        self.options.reward.probe_settle
     }
 
     /// The protocol as `(kind, trials)` pairs.

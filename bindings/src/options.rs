@@ -24,11 +24,12 @@ pub fn env_options(
     Ok(o)
 }
 
-/// The reward options from Python's `reward` (a mode's name) and `assist_cost`, validated.
-pub fn reward(mode: &str, assist_cost: f64) -> Result<RewardOptions, Error> {
+/// The reward options from Python's `reward` (a mode's name), `assist_cost` and `probe_settle`, validated.
+pub fn reward(mode: &str, assist_cost: f64, probe_settle: i64) -> Result<RewardOptions, Error> {
     let options = RewardOptions {
         mode: parse_name::<RewardMode>("reward", mode)?,
         assist_cost,
+        probe_settle: coachgym_env::session::probe_settle(probe_settle)?,
     };
     options.validate()?;
     Ok(options)

@@ -8,11 +8,13 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 /// Runs every default-sweep baseline of `task` on novice learners `0..learners` of each seed in `seeds`,
-/// one paper-protocol session each, with the reward `reward` and `assist_cost` (as `Env`'s), on `threads`
+/// one paper-protocol session each, with the reward `reward`, `assist_cost` and `probe_settle` (as `Env`'s), on `threads`
 /// threads (0: one per core), the GIL released. Returns one dict per baseline, in the sweep's order: `name`,
 /// `mean` and `se` (mean episode return and its standard error), `episodes`.
 #[pyfunction(name = "baseline_returns")]
-#[pyo3(signature = (task, seeds, learners, reward = "retention", assist_cost = 0.0, threads = 0))]
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (task, seeds, learners, reward = "retention", assist_cost = 0.0, probe_settle = 10,
+                    threads = 0))]
 pub fn py_baseline_returns<'py>(
     py: Python<'py>,
     task: &str,
@@ -20,10 +22,11 @@ pub fn py_baseline_returns<'py>(
     learners: u64,
     reward: &str,
     assist_cost: f64,
+    probe_settle: i64,
     threads: usize,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let task = options::task(task)?;
-    let reward = options::reward(reward, assist_cost)?;
+    let reward = options::reward(reward, assist_cost, probe_settle)?;
     let pool = coachgym_coach::rollout::pool(threads).map_err(Error::from)?;
     let rows =
         py.detach(|| guard(|| Ok(baseline_returns(&pool, task, reward, &seeds, learners)?)))?;

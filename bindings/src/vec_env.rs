@@ -27,12 +27,13 @@ type StepResult<'py> = (
 impl PyVecEnv {
     /// `VecEnv(num_envs, task, preset="novice", protocol=None, max_episode_steps=None,
     /// autoreset_mode="next-step", unit_actions=False, threads=0, population=None, reward="retention",
-    /// assist_cost=0.0)`; `threads=0` uses one thread per core, at most one per sub-environment; `population`
-    /// is a population file's path or JSON text; `reward` and `assist_cost` as `Env`'s.
+    /// assist_cost=0.0, probe_settle=10)`; `threads=0` uses one thread per core, at most one per
+    /// sub-environment; `population` is a population file's path or JSON text; `reward`, `assist_cost` and
+    /// `probe_settle` as `Env`'s.
     #[new]
     #[pyo3(signature = (num_envs, task, preset = "novice", protocol = None, max_episode_steps = None,
                         autoreset_mode = "next-step", unit_actions = false, threads = 0, population = None,
-                        reward = "retention", assist_cost = 0.0))]
+                        reward = "retention", assist_cost = 0.0, probe_settle = 10))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         num_envs: usize,
@@ -46,6 +47,7 @@ impl PyVecEnv {
         population: Option<&str>,
         reward: &str,
         assist_cost: f64,
+        probe_settle: i64,
     ) -> PyResult<Self> {
         let config = VectorConfig {
             autoreset: Autoreset::parse(autoreset_mode).map_err(Error::from)?,
@@ -53,7 +55,7 @@ impl PyVecEnv {
             scale: options::scale(unit_actions),
         };
         let mut opts = options::env_options(task, preset, protocol.as_deref(), population)?;
-        opts.reward = options::reward(reward, assist_cost)?;
+        opts.reward = options::reward(reward, assist_cost, probe_settle)?;
         let env = options::build(&opts)?;
         let inner = VectorEnv::new(env, num_envs, config).map_err(Error::from)?;
         let pool = coachgym_coach::rollout::pool_for(threads, num_envs).map_err(Error::from)?;

@@ -90,7 +90,7 @@ mod tests {
     fn every_target_hitting_baseline_is_scored_the_same_on_any_thread_count() {
         let reward = RewardOptions {
             mode: RewardMode::Progress,
-            assist_cost: 0.0,
+            ..RewardOptions::default()
         };
         let run = |threads| {
             let pool = crate::rollout::pool(threads).unwrap();

@@ -25,6 +25,9 @@ pub enum Purpose {
     Probe = 5,
     /// Resampling simulated learners after a run (the papers' per-subject samples in `reproduce`).
     Resample = 6,
+    /// What the copy of the learner learns from its practice trials before the probe (the progress reward's
+    /// `probe_settle`).
+    ProbeLearning = 7,
 }
 
 /// SplitMix64 finaliser: a bijective avalanche mix of a 64-bit word.

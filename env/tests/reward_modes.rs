@@ -38,7 +38,7 @@ fn progress_is_dense_aligned_with_retention_and_leaves_the_learner_alone() {
             task,
             RewardOptions {
                 mode: RewardMode::Progress,
-                assist_cost: 0.0,
+                ..RewardOptions::default()
             },
         );
         for (r, p) in retention.iter().zip(&progress) {
@@ -81,6 +81,7 @@ fn the_assistance_cost_is_charged_on_coached_trials_in_the_reward() {
         let cost = RewardOptions {
             mode: RewardMode::Retention,
             assist_cost: 0.05,
+            ..RewardOptions::default()
         };
         for (a, b) in plain.iter().zip(run(task, cost)) {
             let want = if a.info.kind == TrialKind::Coached {
@@ -91,5 +92,37 @@ fn the_assistance_cost_is_charged_on_coached_trials_in_the_reward() {
             assert!((b.terms.assist - want).abs() < 1e-12);
             assert!((b.reward - (a.reward + want)).abs() < 1e-12, "{task:?}");
         }
+    }
+}
+
+/// Regression: the probe showed a slacking learner as it is while guided, so a dense-reward agent saw help's
+/// cost at once and what it taught only at the test trials. After `probe_settle` unassisted practice trials
+/// on the copy, the heavily guided learner's probe is better than its unsettled one.
+#[test]
+fn a_settled_probe_shows_what_a_slacking_learner_keeps() {
+    for task in [Task::BallReturn, Task::TargetHitting] {
+        let probe_after_coaching = |probe_settle| {
+            let mut env = AnyEnv::new(&EnvOptions {
+                protocol: Some(protocol()),
+                reward: RewardOptions {
+                    mode: RewardMode::Progress,
+                    probe_settle,
+                    ..RewardOptions::default()
+                },
+                ..EnvOptions::new(task)
+            })
+            .unwrap();
+            env.reset_learner(11, 3);
+            let steps: Vec<_> = (0..12)
+                .map(|_| env.step(Action { alpha: 1.0, c: 1.0 }).unwrap())
+                .collect();
+            assert_eq!(steps[11].info.kind, TrialKind::Coached);
+            steps[11].terms.probe_error_m
+        };
+        let (now, settled) = (probe_after_coaching(0), probe_after_coaching(10));
+        assert!(
+            settled < now,
+            "{task:?}: settled probe {settled} m, unsettled {now} m"
+        );
     }
 }

@@ -52,7 +52,7 @@ def test_the_info_table_documents_every_reward_term(env_id):
     doc = gym.make(env_id).unwrapped.__doc__
     for key in ["reward", "reward_retention", "reward_progress", "reward_assist", "probe_error_m"]:
         assert f"`{key}`" in doc, key
-    assert '"progress"' in doc and "assist_cost" in doc
+    assert '"progress"' in doc and "assist_cost" in doc and "probe_settle" in doc
 
 
 def test_the_vector_env_takes_the_same_reward_options(env_id):
@@ -68,8 +68,35 @@ def test_the_vector_env_takes_the_same_reward_options(env_id):
 
 
 @pytest.mark.parametrize(
-    "kwargs, word", [({"reward": "sparse"}, "reward"), ({"assist_cost": -1.0}, "assist_cost")]
+    "kwargs, word",
+    [
+        ({"reward": "sparse"}, "reward"),
+        ({"assist_cost": -1.0}, "assist_cost"),
+        ({"probe_settle": -1}, "probe_settle"),
+        ({"probe_settle": 101}, "probe_settle"),
+    ],
 )
 def test_bad_reward_options_are_refused_by_name(env_id, kwargs, word):
     with pytest.raises(coachgym.InvalidArgumentError, match=word):
         gym.make(env_id, **kwargs)
+
+
+def test_probe_settle_changes_the_probe_not_the_trials_nor_the_episode_sum(env_id):
+    """The practice runs on a copy: the trials are the same for every probe_settle, and each episode still sums
+    to its first probe less the retention; the probes themselves differ, and 10 is the default."""
+    default, settled, now = (episode(env_id, reward="progress", **kw) for kw in ({}, {"probe_settle": 10},
+                                                                                 {"probe_settle": 0}))
+    assert data_equivalence(default, settled, exact=True)
+    assert gym.make(env_id, reward="progress").unwrapped.core.probe_settle == 10
+    drop = ("reward", "reward_progress", "probe_error_m")
+    for (_, a), (_, b) in zip(settled, now):
+        keep = [k for k in a if k not in drop]
+        assert data_equivalence({k: a[k] for k in keep}, {k: b[k] for k in keep}, exact=True)
+    assert any(a["probe_error_m"] != b["probe_error_m"] for (_, a), (_, b) in zip(settled, now))
+    miss = 0.5 if "BallReturn" in env_id else 1.0
+    tests = [i.get("error_m", miss) for _, i in now if i["kind"] == "test"]
+    for steps in (settled, now):
+        first = steps[0][1]
+        p0 = first["probe_error_m"] + first["reward_progress"] * 0.3
+        total = sum(i["reward_progress"] for _, i in steps)
+        assert total == pytest.approx((p0 - np.mean(tests)) / 0.3, abs=1e-9)

@@ -97,6 +97,7 @@ class Env:
         population: str | None = None,
         reward: str = "retention",
         assist_cost: float = 0.0,
+        probe_settle: int = 10,
         render: bool = False,
     ) -> Self: ...
     @property
@@ -109,6 +110,8 @@ class Env:
     def reward(self) -> str: ...
     @property
     def assist_cost(self) -> float: ...
+    @property
+    def probe_settle(self) -> int: ...
     @property
     def protocol(self) -> list[tuple[str, int]]: ...
     @property
@@ -149,6 +152,7 @@ class VecEnv:
         population: str | None = None,
         reward: str = "retention",
         assist_cost: float = 0.0,
+        probe_settle: int = 10,
     ) -> Self: ...
     @property
     def num_envs(self) -> int: ...
@@ -232,6 +236,7 @@ def baseline_returns(
     learners: int,
     reward: str = "retention",
     assist_cost: float = 0.0,
+    probe_settle: int = 10,
     threads: int = 0,
 ) -> list[dict[str, Any]]:
     """Every default-sweep baseline's mean episode return on ``task`` (``coach::returns``)."""

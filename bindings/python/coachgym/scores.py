@@ -27,6 +27,7 @@ def baseline_returns(
     learners: int = 100,
     reward: str = "retention",
     assist_cost: float = 0.0,
+    probe_settle: int = 10,
     threads: int = 0,
 ) -> list[dict[str, Any]]:
     """Runs every default-sweep baseline of ``env_id``'s task (novice learners, paper protocol) on learners
@@ -35,7 +36,13 @@ def baseline_returns(
     if env_id not in _TASKS:
         raise _core.InvalidArgumentError(f"env_id: {env_id!r} is not one of {sorted(_TASKS)}")
     return _core.baseline_returns(
-        _TASKS[env_id], [int(s) for s in seeds], int(learners), reward, float(assist_cost), int(threads)
+        _TASKS[env_id],
+        [int(s) for s in seeds],
+        int(learners),
+        reward,
+        float(assist_cost),
+        probe_settle,
+        int(threads),
     )
 
 

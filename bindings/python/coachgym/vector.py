@@ -32,7 +32,8 @@ class CoachVectorEnv(VectorEnv):
 
     Args:
         num_envs: number of sub-environments.
-        preset, protocol, unit_actions, population, reward, assist_cost: as :class:`coachgym.envs.CoachEnv`.
+        preset, protocol, unit_actions, population, reward, assist_cost, probe_settle: as
+            :class:`coachgym.envs.CoachEnv`.
         max_episode_steps: truncate after this many steps, as gymnasium's ``TimeLimit`` (``make_vec`` passes the
             registered value, the paper protocol's length).
         autoreset_mode: ``AutoresetMode.NEXT_STEP`` (default), ``SAME_STEP`` or ``DISABLED`` (or their values).
@@ -63,6 +64,7 @@ class CoachVectorEnv(VectorEnv):
         population: PopulationArg = None,
         reward: str = "retention",
         assist_cost: float = 0.0,
+        probe_settle: int = 10,
     ) -> None:
         if render_mode is not None:
             raise _core.InvalidArgumentError(
@@ -86,6 +88,7 @@ class CoachVectorEnv(VectorEnv):
             population_arg(population),
             reward,
             float(assist_cost),
+            probe_settle,
         )
         self._init_kwargs: dict[str, Any] = {
             "num_envs": num_envs,
@@ -98,6 +101,7 @@ class CoachVectorEnv(VectorEnv):
             "population": population,
             "reward": reward,
             "assist_cost": assist_cost,
+            "probe_settle": probe_settle,
         }
         self.num_envs = int(num_envs)
         self.render_mode = None

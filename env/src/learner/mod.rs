@@ -183,6 +183,17 @@ impl<const N: usize> Learner<N> {
         std::array::from_fn(|k| self.params.features[k].bias - e * self.state[k].total())
     }
 
+    /// The plan without noise at the current effort: planned and executed both [`Learner::deviation`] (what
+    /// the progress reward's probe runs).
+    pub fn noise_free_plan(&self) -> Plan<N> {
+        let d = self.deviation();
+        Plan {
+            planned: d,
+            executed: d,
+            effort: self.effort,
+        }
+    }
+
     /// The factor on execution noise from [`FluctuationParams`] (1 while it is off).
     fn noise_factor(&self) -> f64 {
         let f = &self.params.mechanisms.fluctuation;

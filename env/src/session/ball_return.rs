@@ -6,8 +6,8 @@ use super::scene::{BallReturnRecorder, NextTrial, Scene, Stage};
 use super::{ball_return_info, BallReturnTrial};
 use super::{Action, ActionSpace, Env, Observation, Protocol, RewardOptions, Step};
 use crate::ball_return::config::BallReturnConfig;
-use crate::ball_return::scene::condition;
-use crate::ball_return::trial::{run_trial, TrialSetup};
+use crate::ball_return::scene::{condition, Condition};
+use crate::ball_return::trial::{run_trial, TickTrace, TrialOutcome, TrialSetup};
 use crate::learner::ball_return::{
     moved, population, reliance, sensed, BallReturnLearner, LearnerOperator, FEATURES,
 };
@@ -139,8 +139,9 @@ impl BallReturnEnv {
     }
 
     /// The probe error of `learner`, m: the apex error of a noise-free unassisted trial at `c = 1` on the
-    /// first trial's target and fall point, run on a copy (the learner learns nothing from it); `None` for a
-    /// probe with no apex.
+    /// first trial's target and fall point, run on a copy (the learner learns nothing from it), after the
+    /// copy has practised `probe_settle` such trials and learned from them (camera noise and learning from
+    /// the `(seed, index, trial)` probe streams); `None` for a probe with no apex.
     fn probe(
         &self,
         learner: &BallReturnLearner,
@@ -151,23 +152,18 @@ impl BallReturnEnv {
         let mut task = self.config.task;
         task.c = 1.0;
         let cond = condition(&task.scene, 0);
-        let d = learner.deviation();
-        let plan = Plan {
-            planned: d,
-            executed: d,
-            effort: learner.effort,
-        };
-        let mut operator =
-            LearnerOperator::new(&task, cond.target_m, &plan, 0.0, reliance(learner));
-        let setup = TrialSetup {
-            fall_x_m: cond.fall_m[0],
-            target_m: cond.target_m,
-            alpha: 0.0,
-        };
-        let mut rng = crate::rng::stream(seed, index, trial as u64, Purpose::Probe);
-        run_trial(&task, &setup, &mut operator, &mut rng, &mut [])
-            .ok()?
-            .error_m()
+        let mut camera = crate::rng::stream(seed, index, trial as u64, Purpose::Probe);
+        let mut learning = crate::rng::stream(seed, index, trial as u64, Purpose::ProbeLearning);
+        let mut copy = *learner;
+        for k in 0..=self.config.reward.probe_settle {
+            let plan = copy.noise_free_plan();
+            let rngs = [&mut camera, &mut learning];
+            let out = practise(&task, &cond, &mut copy, &plan, 0.0, rngs, &mut []).ok()?;
+            if k == self.config.reward.probe_settle {
+                return out.error_m();
+            }
+        }
+        None
     }
 
     /// Replaces the episode in progress (a restored state, checked by `state.rs`).
@@ -225,37 +221,17 @@ impl Env for BallReturnEnv {
         task.c = applied.c;
         let cond = condition(&task.scene, ep.trial);
         let mut rng = ep.stream(Purpose::Trial);
+        let mut camera = ep.stream(Purpose::Camera);
         let plan = ep.learner.plan(applied.c, &mut rng);
-        let mut operator = LearnerOperator::new(
+        let out = practise(
             &task,
-            cond.target_m,
+            &cond,
+            &mut ep.learner,
             &plan,
             applied.alpha,
-            reliance(&ep.learner),
-        );
-        let setup = TrialSetup {
-            fall_x_m: cond.fall_m[0],
-            target_m: cond.target_m,
-            alpha: applied.alpha,
-        };
-        let out = run_trial(
-            &task,
-            &setup,
-            &mut operator,
-            &mut ep.stream(Purpose::Camera),
+            [&mut camera, &mut rng],
             self.scenes.as_mut().map_or(&mut [], |r| r.trace()),
         )?;
-        let felt = sensed(&out, cond.target_m, &operator);
-        let error = out.error_m();
-        let moved = moved(&plan, &felt, applied.alpha);
-        let feedback = Feedback {
-            sensed: felt,
-            moved,
-            error: error.unwrap_or(f64::NAN),
-            c: applied.c,
-            own_share: operator.own_share(),
-        };
-        ep.learner.learn_from(&plan, &feedback, &mut rng);
 
         let info = ball_return_info(
             &BallReturnTrial {
@@ -282,4 +258,36 @@ impl Env for BallReturnEnv {
         let ep = started(&mut self.episode)?;
         Ok(ep.finish(&self.config.protocol, info, probe))
     }
+}
+
+/// One ball-return trial of `learner` with `plan` under `alpha` (at the task's `c`) on condition `cond`, and
+/// what the learner learns from it: camera noise from `rngs[0]`, learning from `rngs[1]`; `trace` receives the
+/// ticks. The one home of a trial's run-then-learn, for [`BallReturnEnv`]'s steps and its probe's practice.
+fn practise(
+    task: &BallReturnConfig,
+    cond: &Condition,
+    learner: &mut BallReturnLearner,
+    plan: &Plan<FEATURES>,
+    alpha: f64,
+    rngs: [&mut crate::rng::Rng; 2],
+    trace: &mut [TickTrace],
+) -> Result<TrialOutcome> {
+    let [camera, learning] = rngs;
+    let mut operator = LearnerOperator::new(task, cond.target_m, plan, alpha, reliance(learner));
+    let setup = TrialSetup {
+        fall_x_m: cond.fall_m[0],
+        target_m: cond.target_m,
+        alpha,
+    };
+    let out = run_trial(task, &setup, &mut operator, camera, trace)?;
+    let felt = sensed(&out, cond.target_m, &operator);
+    let feedback = Feedback {
+        sensed: felt,
+        moved: moved(plan, &felt, alpha),
+        error: out.error_m().unwrap_or(f64::NAN),
+        c: task.c,
+        own_share: operator.own_share(),
+    };
+    learner.learn_from(plan, &feedback, learning);
+    Ok(out)
 }

@@ -31,7 +31,10 @@ pub use observation::{
 };
 pub use policy::{Context, Policy};
 pub use protocol::{Protocol, Segment, TrialKind, MAX_TRIALS};
-pub use reward::{Reward, RewardMode, RewardOptions, RewardTerms};
+pub use reward::{
+    probe_settle, Reward, RewardMode, RewardOptions, RewardTerms, DEFAULT_PROBE_SETTLE,
+    MAX_PROBE_SETTLE,
+};
 pub use scene::{NextTrial, Scene, SceneSample, Stage, TrialScene, FLIGHT_SAMPLES, SCENE_SAMPLES};
 pub use state::{STATE_FORMAT, STATE_VERSION};
 pub use target_hitting::{TargetHittingEnv, TargetHittingEnvConfig};

@@ -32,8 +32,33 @@ impl RewardMode {
     }
 }
 
+/// Most practice trials a probe may run first ([`RewardOptions::probe_settle`]).
+pub const MAX_PROBE_SETTLE: u32 = 100;
+
+/// Default [`RewardOptions::probe_settle`]: 10 trials, the PV paper's "rapidly decreased over 10 trials" for
+/// the rebound after guidance stops.
+pub const DEFAULT_PROBE_SETTLE: u32 = 10;
+
+fn default_probe_settle() -> u32 {
+    DEFAULT_PROBE_SETTLE
+}
+
+/// Checks a number of probe practice trials ([`RewardOptions::probe_settle`]): a whole number in
+/// `[0, MAX_PROBE_SETTLE]`.
+pub fn probe_settle(trials: i64) -> Result<u32> {
+    u32::try_from(trials)
+        .ok()
+        .filter(|&t| t <= MAX_PROBE_SETTLE)
+        .ok_or_else(|| Error::Invalid {
+            name: "probe_settle",
+            reason: format!(
+                "must be a whole number of trials in [0, {MAX_PROBE_SETTLE}], got {trials}"
+            ),
+        })
+}
+
 /// The reward's settings: its signal and the cost of help.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RewardOptions {
     /// The signal. Default [`RewardMode::Retention`].
@@ -43,10 +68,29 @@ pub struct RewardOptions {
     /// `-assist_cost * alpha`. Default 0.
     #[serde(default)]
     pub assist_cost: f64,
+    /// Progress mode: unassisted practice trials (noise-free plans, `c = 1`, on the probe's condition) that
+    /// the copy of the learner runs and learns from before its probe trial, in `[0, 100]`. What help changes
+    /// only while it is given (a slacking learner's effort, the fast process) then settles as it would once
+    /// help stops, so the probe measures what the learner keeps; with 0 the probe is the learner as it is,
+    /// and a slacking learner's probe worsens during help and recovers only at the test trials. The episode's
+    /// sum is `(P_0 - retention) / error_ref` either way. Costs `probe_settle + 1` extra trials per step.
+    /// Default [`DEFAULT_PROBE_SETTLE`].
+    #[serde(default = "default_probe_settle")]
+    pub probe_settle: u32,
+}
+
+impl Default for RewardOptions {
+    fn default() -> Self {
+        Self {
+            mode: RewardMode::default(),
+            assist_cost: 0.0,
+            probe_settle: DEFAULT_PROBE_SETTLE,
+        }
+    }
 }
 
 impl RewardOptions {
-    /// Checks `assist_cost` (finite, >= 0).
+    /// Checks `assist_cost` (finite, >= 0) and `probe_settle` (at most [`MAX_PROBE_SETTLE`]).
     pub fn validate(&self) -> Result<()> {
         if !(self.assist_cost.is_finite() && self.assist_cost >= 0.0) {
             return Err(Error::Invalid {
@@ -54,6 +98,7 @@ impl RewardOptions {
                 reason: format!("must be finite and >= 0, got {}", self.assist_cost),
             });
         }
+        probe_settle(i64::from(self.probe_settle))?;
         Ok(())
     }
 

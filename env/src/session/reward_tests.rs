@@ -21,7 +21,11 @@ fn info(kind: TrialKind, e: Option<f64>, alpha: f64) -> TrialInfo {
 }
 
 fn options(mode: RewardMode, assist_cost: f64) -> RewardOptions {
-    RewardOptions { mode, assist_cost }
+    RewardOptions {
+        mode,
+        assist_cost,
+        ..RewardOptions::default()
+    }
 }
 
 #[test]
@@ -104,4 +108,25 @@ fn a_negative_or_nan_assist_cost_is_refused_by_name() {
         let e = options(RewardMode::Retention, bad).validate().unwrap_err();
         assert!(e.to_string().contains("assist_cost"), "{e}");
     }
+}
+
+#[test]
+fn probe_settle_outside_0_to_100_is_an_error_naming_it() {
+    assert_eq!(super::probe_settle(0).unwrap(), 0);
+    assert_eq!(super::probe_settle(100).unwrap(), 100);
+    for bad in [-1, 101, i64::MAX] {
+        let e = super::probe_settle(bad).unwrap_err().to_string();
+        assert!(
+            e.contains("probe_settle") && e.contains(&bad.to_string()),
+            "{e}"
+        );
+    }
+    let mut o = RewardOptions::default();
+    assert_eq!(o.probe_settle, super::DEFAULT_PROBE_SETTLE);
+    o.probe_settle = 101;
+    assert!(o
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("probe_settle"));
 }

@@ -13,7 +13,7 @@ use crate::learner::{Learner, Plan, Population, Preset};
 use crate::rng::Purpose;
 use crate::target_hitting::config::{Skill, TaskConfig, TRAINING_TARGET};
 use crate::target_hitting::manipulandum::PidGains;
-use crate::target_hitting::trial::{Teaching, TrialRunner, TrialSettings};
+use crate::target_hitting::trial::{Teaching, TrialResult, TrialRunner, TrialSettings};
 use crate::{positive, Result};
 
 /// Everything that defines a target-hitting coaching environment.
@@ -169,31 +169,37 @@ impl TargetHittingEnv {
         self.episode.as_ref()
     }
 
-    /// The probe error of `learner`, m: the wall error `e_p` of a noise-free unassisted trial at `c = 1`, run
-    /// on a copy (the learner learns nothing from it); `None` for a probe without a wall hit.
-    fn probe(&self, learner: &TargetHittingLearner) -> Option<f64> {
-        let cfg = &self.config;
-        let settings = TrialSettings {
-            c: 1.0,
-            duration_s: self.desired.t_f_s,
-        };
-        let runner = TrialRunner::new(&cfg.task, &settings).ok()?;
-        let d = learner.deviation();
-        let plan = Plan {
-            planned: d,
-            executed: d,
-            effort: learner.effort,
-        };
-        let hand_plan = hand_plan(
-            cfg.desired,
-            self.desired.t_c_s,
-            self.desired.t_f_s,
-            &plan,
-            1.0,
-        );
-        let mut hand =
-            LearnerHand::new(&cfg.task, hand_plan.ok()?, hand_share(learner, 0.0)).ok()?;
-        runner.run(&mut hand, None, None).ok()?.outcome.e_p_m()
+    /// The probe error of `learner`, m: e_p of a noise-free unassisted trial at `c = 1` run on a copy (the
+    /// learner learns nothing from it), after the copy has practised `probe_settle` such trials and learned
+    /// from them (learning draws from the `(seed, index, trial)` probe stream); `None` without a wall hit.
+    fn probe(
+        &mut self,
+        learner: &TargetHittingLearner,
+        seed: u64,
+        index: u64,
+        trial: usize,
+    ) -> Option<f64> {
+        let mut learning = crate::rng::stream(seed, index, trial as u64, Purpose::ProbeLearning);
+        let mut copy = *learner;
+        let unassisted = Action { alpha: 0.0, c: 1.0 };
+        for k in 0..=self.config.reward.probe_settle {
+            let plan = copy.noise_free_plan();
+            let (cfg, desired) = (&self.config, &self.desired);
+            let (result, _, _) = practise(
+                cfg,
+                desired,
+                &mut copy,
+                &plan,
+                unassisted,
+                &mut learning,
+                &mut self.velocity,
+            )
+            .ok()?;
+            if k == self.config.reward.probe_settle {
+                return result.outcome.e_p_m();
+            }
+        }
+        None
     }
 
     /// Replaces the episode in progress (a restored state, checked by `state.rs`).
@@ -215,13 +221,14 @@ impl Env for TargetHittingEnv {
     }
 
     fn reset_learner(&mut self, seed: u64, learner: u64) -> Observation {
-        let c = &self.config;
-        let params = c.population.sample(seed, learner);
-        let probe = c
+        let params = self.config.population.sample(seed, learner);
+        let probe = self
+            .config
             .reward
             .needs_probe()
-            .then(|| self.probe(&Learner::new(params)))
+            .then(|| self.probe(&Learner::new(params), seed, learner, 0))
             .flatten();
+        let c = &self.config;
         let episode = Episode::new(
             seed,
             learner,
@@ -247,47 +254,20 @@ impl Env for TargetHittingEnv {
         let ep = started(&mut self.episode)?;
         let (kind, Action { alpha, c }) = ep.next(&cfg.protocol, action)?;
         let d = cfg.desired;
-        let runner = TrialRunner::new(
-            &cfg.task,
-            &TrialSettings {
-                c,
-                duration_s: self.desired.t_f_s / c,
-            },
-        )?;
         let mut rng = ep.stream(Purpose::Trial);
         let plan = ep.learner.plan(c, &mut rng);
-        let mut hand = LearnerHand::new(
-            &cfg.task,
-            hand_plan(d, self.desired.t_c_s, self.desired.t_f_s, &plan, c)?,
-            hand_share(&ep.learner, alpha),
-        )?;
-        let taught = self.desired.taught(c)?;
-        let gains = cfg.teaching_gains.at_assist(alpha);
-        let teaching = (alpha > 0.0).then_some(Teaching {
-            reference: &taught,
-            gains,
-        });
-        let n = runner.samples();
-        let result = runner.run(&mut hand, teaching, Some(&mut self.velocity[..n]))?;
-        let v = &self.velocity[..n];
-        let dt = cfg.task.dt_s;
-
-        let contact = result.outcome.contact().copied();
-        let at_contact = contact.map(|k| [k.t_c_s, k.theta_rad, k.v_m_per_s]);
-        let (sensed, moved) =
-            feedback(&cfg.task, &self.desired, &plan, alpha, c, at_contact, v, dt);
-        let e_p = result.outcome.e_p_m();
-        let e = e_p.unwrap_or(f64::NAN);
-        learn(
+        let (result, at_contact, n) = practise(
+            cfg,
+            &self.desired,
             &mut ep.learner,
             &plan,
-            &sensed,
-            &moved,
-            e,
-            alpha,
-            c,
+            Action { alpha, c },
             &mut rng,
-        );
+            &mut self.velocity,
+        )?;
+        let v = &self.velocity[..n];
+        let dt = cfg.task.dt_s;
+        let e_p = result.outcome.e_p_m();
 
         let info = target_hitting_info(&TargetHittingTrial {
             trial: ep.trial,
@@ -305,12 +285,68 @@ impl Env for TargetHittingEnv {
             ticks: result.samples,
         });
         if let Some(r) = &mut self.scenes {
-            let teaching = teaching.map(|t| (t.reference, t.gains));
+            let taught = self.desired.taught(c)?;
+            let teaching = (alpha > 0.0).then(|| (&taught, cfg.teaching_gains.at_assist(alpha)));
             r.finish(&cfg.task, c, teaching, v, &result, &info)?;
         }
-        let (learner, probe) = (ep.learner, ep.needs_probe());
-        let probe = probe.then(|| self.probe(&learner)).flatten();
+        let (learner, key, trial) = (ep.learner, ep.key(), ep.trial + 1);
+        let probe = ep.needs_probe();
+        let probe = probe
+            .then(|| self.probe(&learner, key.0, key.1, trial))
+            .flatten();
         let ep = started(&mut self.episode)?;
         Ok(ep.finish(&self.config.protocol, info, probe))
     }
+}
+
+/// One target-hitting trial of `learner` with `plan` under `action`, and what the learner learns from it
+/// (from `rng`); `velocity` receives the hand's velocity per sample. Returns the trial, the hand's state at
+/// contact `[t_c, theta, v]` and the number of samples. The one home of a trial's run-then-learn, for
+/// [`TargetHittingEnv`]'s steps and its probe's practice.
+fn practise(
+    cfg: &TargetHittingEnvConfig,
+    desired: &Desired,
+    learner: &mut TargetHittingLearner,
+    plan: &Plan<FEATURES>,
+    action: Action,
+    rng: &mut crate::rng::Rng,
+    velocity: &mut [f64],
+) -> Result<(TrialResult, Option<[f64; 3]>, usize)> {
+    let Action { alpha, c } = action;
+    let runner = TrialRunner::new(
+        &cfg.task,
+        &TrialSettings {
+            c,
+            duration_s: desired.t_f_s / c,
+        },
+    )?;
+    let mut hand = LearnerHand::new(
+        &cfg.task,
+        hand_plan(cfg.desired, desired.t_c_s, desired.t_f_s, plan, c)?,
+        hand_share(learner, alpha),
+    )?;
+    let taught = desired.taught(c)?;
+    let teaching = (alpha > 0.0).then_some(Teaching {
+        reference: &taught,
+        gains: cfg.teaching_gains.at_assist(alpha),
+    });
+    let n = runner.samples();
+    let result = runner.run(&mut hand, teaching, Some(&mut velocity[..n]))?;
+    let at_contact = result
+        .outcome
+        .contact()
+        .map(|k| [k.t_c_s, k.theta_rad, k.v_m_per_s]);
+    let (sensed, moved) = feedback(
+        &cfg.task,
+        desired,
+        plan,
+        alpha,
+        c,
+        at_contact,
+        &velocity[..n],
+        cfg.task.dt_s,
+    );
+    let e = result.outcome.e_p_m().unwrap_or(f64::NAN);
+    learn(learner, plan, &sensed, &moved, e, alpha, c, rng);
+    Ok((result, at_contact, n))
 }
