@@ -83,7 +83,7 @@ impl<const N: usize> Episode<N> {
     pub fn accepts(&self, saved: &Self, protocol_len: usize) -> bool {
         (self.seed, self.learner_index) == (saved.seed, saved.learner_index)
             && self.learner.params == saved.learner.params
-            && self.reward.options() == saved.reward.options()
+            && self.reward.options().pays_as(&saved.reward.options())
             && saved.trial <= protocol_len
     }
 

@@ -39,10 +39,6 @@ pub const MAX_PROBE_SETTLE: u32 = 100;
 /// the rebound after guidance stops.
 pub const DEFAULT_PROBE_SETTLE: u32 = 10;
 
-fn default_probe_settle() -> u32 {
-    DEFAULT_PROBE_SETTLE
-}
-
 /// Checks a number of probe practice trials ([`RewardOptions::probe_settle`]): a whole number in
 /// `[0, MAX_PROBE_SETTLE]`.
 pub fn probe_settle(trials: i64) -> Result<u32> {
@@ -74,8 +70,9 @@ pub struct RewardOptions {
     /// help stops, so the probe measures what the learner keeps; with 0 the probe is the learner as it is,
     /// and a slacking learner's probe worsens during help and recovers only at the test trials. The episode's
     /// sum is `(P_0 - retention) / error_ref` either way. Costs `probe_settle + 1` extra trials per step.
-    /// Default [`DEFAULT_PROBE_SETTLE`].
-    #[serde(default = "default_probe_settle")]
+    /// Default [`DEFAULT_PROBE_SETTLE`] (absent in a state saved before the option existed: 0, the probe
+    /// that state's episode ran).
+    #[serde(default)]
     pub probe_settle: u32,
 }
 
@@ -100,6 +97,14 @@ impl RewardOptions {
         }
         probe_settle(i64::from(self.probe_settle))?;
         Ok(())
+    }
+
+    /// Whether an episode with these options pays what one with `other` pays: the same mode and cost, and
+    /// the same `probe_settle` where the mode probes (a restored episode must continue as it was saved).
+    pub fn pays_as(&self, other: &Self) -> bool {
+        self.mode == other.mode
+            && self.assist_cost.to_bits() == other.assist_cost.to_bits()
+            && (!self.needs_probe() || self.probe_settle == other.probe_settle)
     }
 
     /// Whether the environment must run a probe trial after each trial (and at reset).

@@ -63,7 +63,7 @@ fn load<const N: usize, E: Env>(
         Some(f) if f.accepts(&episode, len) => Ok(Some(episode)),
         _ => Err(bad(format!(
             "it does not belong to this env: learner ({seed}, {learner}) after {} trials differs from this \
-             env's population, preset or protocol",
+             env's population, preset, protocol or reward options",
             episode.trial
         ))),
     }
@@ -207,5 +207,40 @@ mod tests {
         assert!(e.contains("version 2"), "{e}");
         let e = br.restore_state("{}").unwrap_err().to_string();
         assert!(e.starts_with("invalid state: not a saved env state"), "{e}");
+    }
+
+    /// Regression: a state saved before `probe_settle` existed ran the former probe, so it restores as 0:
+    /// into a retention env it restores (no probe is run), into a progress env only with `probe_settle` 0.
+    #[test]
+    fn a_state_saved_before_probe_settle_continues_with_the_probe_it_ran() {
+        use crate::session::{RewardMode, RewardOptions};
+        for mode in [RewardMode::Retention, RewardMode::Progress] {
+            let with = |probe_settle| {
+                let mut o = short(Task::BallReturn);
+                o.reward = RewardOptions {
+                    mode,
+                    probe_settle,
+                    ..RewardOptions::default()
+                };
+                AnyEnv::new(&o).unwrap()
+            };
+            let mut old = with(0);
+            old.reset_learner(1, 0);
+            old.step(Action { alpha: 0.5, c: 1.0 }).unwrap();
+            let text = old.save_state();
+            assert!(text.contains(",\"probe_settle\":0"), "{text}");
+            let before = text.replace(",\"probe_settle\":0", "");
+            let restored = with(10).restore_state(&before);
+            assert_eq!(restored.is_ok(), mode == RewardMode::Retention, "{mode:?}");
+            if mode == RewardMode::Progress {
+                let e = restored.unwrap_err().to_string();
+                assert!(e.contains("reward options"), "{e}");
+                let mut zero = with(0);
+                zero.restore_state(&before).unwrap();
+                let act = Action { alpha: 0.5, c: 1.0 };
+                let (a, b) = (old.step(act).unwrap(), zero.step(act).unwrap());
+                assert_eq!(format!("{a:?}"), format!("{b:?}"));
+            }
+        }
     }
 }
