@@ -32,12 +32,15 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--no-write", action="store_true", help="print only")
     ap.add_argument("--modes", nargs="+", choices=MODES, default=MODES, help="reward modes to recompute")
+    ap.add_argument("--probe-settle", type=int, default=10, help="the progress rows' probe_settle")
     a = ap.parse_args()
-    if set(a.modes) != set(MODES) and (PUBLISHED["seeds"], PUBLISHED["learners"]) != (a.seeds, a.learners):
-        ap.error(f"--modes: the published table has seeds {PUBLISHED['seeds']} and learners "
-                 f"{PUBLISHED['learners']}; recompute every mode for other ones")
+    kept = [m for m in MODES if m not in a.modes]
+    published = (PUBLISHED["seeds"], PUBLISHED["learners"], PUBLISHED.get("probe_settle", 0))
+    if kept and published != (a.seeds, a.learners, a.probe_settle):
+        ap.error(f"--modes: the published table has seeds {published[0]}, learners {published[1]} and "
+                 f"probe_settle {published[2]}; recompute every mode for other ones")
     start = time.time()
-    table: dict = {"seeds": a.seeds, "learners": a.learners, "returns": {}}
+    table: dict = {"seeds": a.seeds, "learners": a.learners, "probe_settle": a.probe_settle, "returns": {}}
     lines = [
         f"| env | reward | baseline | seeds {' '.join(map(str, a.seeds))}: mean ± SE "
         f"| seeds {' '.join(map(str, a.check_seeds))}: mean ± SE |",
@@ -49,9 +52,9 @@ def main() -> None:
             if mode not in a.modes:
                 table["returns"][env_id][mode] = PUBLISHED["returns"][env_id][mode]
                 continue
-            rows = baseline_returns(env_id, seeds=a.seeds, learners=a.learners, reward=mode, threads=a.threads)
+            rows = baseline_returns(env_id, seeds=a.seeds, learners=a.learners, reward=mode, probe_settle=a.probe_settle, threads=a.threads)
             check = (
-                baseline_returns(env_id, seeds=a.check_seeds, learners=a.learners, reward=mode, threads=a.threads)
+                baseline_returns(env_id, seeds=a.check_seeds, learners=a.learners, reward=mode, probe_settle=a.probe_settle, threads=a.threads)
                 if a.check_seeds
                 else [None] * len(rows)
             )

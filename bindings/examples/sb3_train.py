@@ -57,6 +57,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
                    help="SAC only: start the policy near (alpha, c = 1) (its output bias set to that action, "
                         "squashed to 0.995 of the box, its weights scaled by 0.01); default: the box's middle")
     p.add_argument("--threads", type=int, default=1, help="torch and env threads (0: env uses one per core)")
+    p.add_argument("--probe-settle", type=int, default=10,
+                   help="the training env's probe_settle (0: the former probe; evaluation's paired differences "
+                        "are retention gains whatever the probe)")
     p.add_argument("--eval-seed", type=int, default=11, help="held-out population seed (never 1-3)")
     p.add_argument("--eval-learners", type=int, default=64)
     p.add_argument("--val-learners", type=int, default=48,
@@ -122,7 +125,7 @@ def main(args: argparse.Namespace) -> dict[str, Any]:
     torch.set_num_threads(max(1, args.threads))
     start = time.time()
     venv = VecMonitor(NativeVecEnv(args.env_id, args.num_envs, seeds=[1, 2, 3], reward="progress",
-                                    threads=args.threads))
+                                    probe_settle=args.probe_settle, threads=args.threads))
     model: PPO | SAC
     if args.algo == "ppo":
         model = PPO("MlpPolicy", venv, n_steps=64, batch_size=256, gamma=args.gamma, gae_lambda=0.95,

@@ -21,7 +21,8 @@ pub enum Purpose {
     Reset = 3,
     /// Camera measurement noise.
     Camera = 4,
-    /// The probe trial the progress reward runs on a copy of the learner.
+    /// The probe trials the progress reward runs on a copy of the learner (camera noise of its practice
+    /// trials and of the probe itself).
     Probe = 5,
     /// Resampling simulated learners after a run (the papers' per-subject samples in `reproduce`).
     Resample = 6,

@@ -2,7 +2,8 @@
 //! telescope to the first probe less the retention, and the assistance cost is charged per coached trial.
 
 use coachgym_env::session::{
-    Action, AnyEnv, Env, EnvOptions, Protocol, RewardMode, RewardOptions, Segment, Task, TrialKind,
+    Action, ActionSpace, AnyEnv, Env, EnvOptions, Protocol, RewardMode, RewardOptions, Segment,
+    TargetHittingEnv, TargetHittingEnvConfig, Task, TrialKind,
 };
 
 fn protocol() -> Protocol {
@@ -96,12 +97,12 @@ fn the_assistance_cost_is_charged_on_coached_trials_in_the_reward() {
 }
 
 /// Regression: the probe showed a slacking learner as it is while guided, so a dense-reward agent saw help's
-/// cost at once and what it taught only at the test trials. After `probe_settle` unassisted practice trials
-/// on the copy, the heavily guided learner's probe is better than its unsettled one.
+/// cost at once and what it taught only at the test trials. The gap between the probes of a heavily guided
+/// and an unhelped learner after the coached block narrows once the copy practises before its probe.
 #[test]
 fn a_settled_probe_shows_what_a_slacking_learner_keeps() {
     for task in [Task::BallReturn, Task::TargetHitting] {
-        let probe_after_coaching = |probe_settle| {
+        let probe_after_coaching = |probe_settle, alpha| {
             let mut env = AnyEnv::new(&EnvOptions {
                 protocol: Some(protocol()),
                 reward: RewardOptions {
@@ -114,15 +115,37 @@ fn a_settled_probe_shows_what_a_slacking_learner_keeps() {
             .unwrap();
             env.reset_learner(11, 3);
             let steps: Vec<_> = (0..12)
-                .map(|_| env.step(Action { alpha: 1.0, c: 1.0 }).unwrap())
+                .map(|_| env.step(Action { alpha, c: 1.0 }).unwrap())
                 .collect();
             assert_eq!(steps[11].info.kind, TrialKind::Coached);
             steps[11].terms.probe_error_m
         };
-        let (now, settled) = (probe_after_coaching(0), probe_after_coaching(10));
+        let gap = |settle| probe_after_coaching(settle, 1.0) - probe_after_coaching(settle, 0.0);
+        let (now, settled) = (gap(0), gap(10));
         assert!(
-            settled < now,
-            "{task:?}: settled probe {settled} m, unsettled {now} m"
+            now > 0.0 && settled < now,
+            "{task:?}: guided minus unhelped probe {now} m unsettled, {settled} m settled"
         );
+    }
+}
+
+/// Regression: the target-hitting probe runs at c = 1, so with a `c` range above 1 its trial is longer than
+/// any the env sized its buffer for; the progress mode must still run.
+#[test]
+fn the_probe_runs_when_every_action_is_faster_than_c_1() {
+    let mut env = TargetHittingEnv::new(TargetHittingEnvConfig {
+        protocol: protocol(),
+        reward: RewardOptions {
+            mode: RewardMode::Progress,
+            ..RewardOptions::default()
+        },
+        space: ActionSpace::new(1.1, 1.5).unwrap(),
+        ..TargetHittingEnvConfig::default()
+    })
+    .unwrap();
+    env.reset_learner(11, 3);
+    for _ in 0..protocol().len() {
+        let s = env.step(Action { alpha: 0.5, c: 1.2 }).unwrap();
+        assert!(s.terms.progress.is_finite());
     }
 }

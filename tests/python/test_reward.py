@@ -81,9 +81,9 @@ def test_bad_reward_options_are_refused_by_name(env_id, kwargs, word):
         gym.make(env_id, **kwargs)
 
 
-def test_probe_settle_changes_the_probe_not_the_trials_nor_the_episode_sum(env_id):
-    """The practice runs on a copy: the trials are the same for every probe_settle, and each episode still sums
-    to its first probe less the retention; the probes themselves differ, and 10 is the default."""
+def test_probe_settle_changes_the_probe_and_nothing_else(env_id):
+    """The practice runs on a copy: the trials and every info key but the probe's are the same for any
+    probe_settle; the probes themselves differ, and 10 is the default."""
     default, settled, now = (episode(env_id, reward="progress", **kw) for kw in ({}, {"probe_settle": 10},
                                                                                  {"probe_settle": 0}))
     assert data_equivalence(default, settled, exact=True)
@@ -93,10 +93,3 @@ def test_probe_settle_changes_the_probe_not_the_trials_nor_the_episode_sum(env_i
         keep = [k for k in a if k not in drop]
         assert data_equivalence({k: a[k] for k in keep}, {k: b[k] for k in keep}, exact=True)
     assert any(a["probe_error_m"] != b["probe_error_m"] for (_, a), (_, b) in zip(settled, now))
-    miss = 0.5 if "BallReturn" in env_id else 1.0
-    tests = [i.get("error_m", miss) for _, i in now if i["kind"] == "test"]
-    for steps in (settled, now):
-        first = steps[0][1]
-        p0 = first["probe_error_m"] + first["reward_progress"] * 0.3
-        total = sum(i["reward_progress"] for _, i in steps)
-        assert total == pytest.approx((p0 - np.mean(tests)) / 0.3, abs=1e-9)

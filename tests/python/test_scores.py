@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
+import pytest
 
 import coachgym
 from coachgym import scores
@@ -20,18 +21,21 @@ def test_the_registered_threshold_is_the_best_published_baseline(env_id):
         assert all(r["episodes"] >= 100 and r["se"] > 0 for r in scores.TABLE["returns"][env_id][mode])
 
 
-def test_a_cheap_recomputation_agrees_with_the_published_table(env_id):
+@pytest.mark.parametrize("reward", ["retention", "progress"])
+def test_a_cheap_recomputation_agrees_with_the_published_table(env_id, reward):
     """Learners 0..k of the table's first seed are part of the table's sample: their best baseline's mean
-    must lie within the sampling error of the published best (4 SE of the smaller sample)."""
+    must lie within the sampling error of the published best (4 SE of the smaller sample), for each reward
+    (the progress rows at the table's probe_settle)."""
     seed, k = scores.TABLE["seeds"][0], 6 if "BallReturn" in env_id else 16
-    rows = scores.baseline_returns(env_id, seeds=[seed], learners=k, threads=2)
-    published = scores.TABLE["returns"][env_id]["retention"]
+    rows = scores.baseline_returns(env_id, seeds=[seed], learners=k, reward=reward,
+                                   probe_settle=scores.TABLE["probe_settle"], threads=2)
+    published = scores.TABLE["returns"][env_id][reward]
     assert [r["name"] for r in rows] == [r["name"] for r in published]
     best = max(rows, key=lambda r: r["mean"])
-    se = np.hypot(best["se"], scores.best_baseline(env_id)["se"])
-    assert abs(best["mean"] - gym.spec(env_id).reward_threshold) < 4 * se + 1e-9
+    se = np.hypot(best["se"], scores.best_baseline(env_id, reward)["se"])
+    assert abs(best["mean"] - scores.reward_threshold(env_id, reward)) < 4 * se + 1e-9
     # The published best is also near the top of the recomputation.
-    name = scores.best_baseline(env_id)["name"]
+    name = scores.best_baseline(env_id, reward)["name"]
     again = next(r for r in rows if r["name"] == name)
     assert again["mean"] > best["mean"] - 4 * np.hypot(best["se"], again["se"])
 

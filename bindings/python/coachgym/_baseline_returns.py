@@ -4,6 +4,7 @@ from typing import Any
 
 TABLE: dict[str, Any] = {'seeds': [1, 2, 3],
  'learners': 34,
+ 'probe_settle': 10,
  'returns': {'coachgym/TargetHitting-v0': {'retention': [{'name': 'th-no-assist',
                                                           'mean': 1.2926458658540798,
                                                           'se': 0.12568831466107908,

@@ -178,7 +178,7 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def set_state(self, state: dict[str, Any]) -> None:
         """Continues the session ``get_state`` saved (an ``InvalidArgumentError`` if it belongs to an env with
-        another task, preset, population or protocol)."""
+        another task, preset, population, protocol or reward options)."""
         self._core.restore_state(state["core"])
         self._seed, self._learner = state["seed"], state["learner"]
         self._np_random = rng_from(state["np_random"])

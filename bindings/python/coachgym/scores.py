@@ -47,7 +47,8 @@ def baseline_returns(
 
 
 def best_baseline(env_id: str, reward: str = "retention") -> dict[str, Any]:
-    """The published row of the baseline with the highest mean return on ``env_id`` under ``reward``."""
+    """The published row of the baseline with the highest mean return on ``env_id`` under ``reward`` (the
+    ``"progress"`` rows at the table's ``TABLE["probe_settle"]``)."""
     try:
         rows = TABLE["returns"][env_id][reward]
     except KeyError:
@@ -58,7 +59,8 @@ def best_baseline(env_id: str, reward: str = "retention") -> dict[str, Any]:
 
 
 def reward_threshold(env_id: str, reward: str = "retention") -> float:
-    """The best baseline's published mean episode return on ``env_id`` under ``reward``."""
+    """The best baseline's published mean episode return on ``env_id`` under ``reward`` (for ``"progress"``, at
+    ``probe_settle=TABLE["probe_settle"]``)."""
     return float(best_baseline(env_id, reward)["mean"])
 
 

@@ -141,7 +141,8 @@ impl BallReturnEnv {
     /// The probe error of `learner`, m: the apex error of a noise-free unassisted trial at `c = 1` on the
     /// first trial's target and fall point, run on a copy (the learner learns nothing from it), after the
     /// copy has practised `probe_settle` such trials and learned from them (camera noise and learning from
-    /// the `(seed, index, trial)` probe streams); `None` for a probe with no apex.
+    /// the `(seed, index, trial)` probe streams); `None` for a probe with no apex or a trial that fails (the
+    /// reward counts either as a miss).
     fn probe(
         &self,
         learner: &BallReturnLearner,

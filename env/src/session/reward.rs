@@ -18,7 +18,8 @@ pub enum RewardMode {
     #[default]
     Retention,
     /// Dense: after every trial, the drop of the learner's probe error (a noise-free unassisted trial run on
-    /// a copy of the learner), with the last trial closing on the measured retention.
+    /// a copy of the learner after the copy has practised [`RewardOptions::probe_settle`] such trials), with
+    /// the last trial closing on the measured retention.
     Progress,
 }
 
@@ -38,6 +39,34 @@ pub const MAX_PROBE_SETTLE: u32 = 100;
 /// Default [`RewardOptions::probe_settle`]: 10 trials, the PV paper's "rapidly decreased over 10 trials" for
 /// the rebound after guidance stops.
 pub const DEFAULT_PROBE_SETTLE: u32 = 10;
+
+fn default_probe_settle() -> u32 {
+    DEFAULT_PROBE_SETTLE
+}
+
+/// [`RewardOptions`] as a saved episode holds them: an episode saved before `probe_settle` existed ran the
+/// former probe, so there an absent `probe_settle` is 0.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SavedOptions {
+    #[serde(default)]
+    mode: RewardMode,
+    #[serde(default)]
+    assist_cost: f64,
+    #[serde(default)]
+    probe_settle: u32,
+}
+
+fn saved_options<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> std::result::Result<RewardOptions, D::Error> {
+    let s = SavedOptions::deserialize(d)?;
+    Ok(RewardOptions {
+        mode: s.mode,
+        assist_cost: s.assist_cost,
+        probe_settle: s.probe_settle,
+    })
+}
 
 /// Checks a number of probe practice trials ([`RewardOptions::probe_settle`]): a whole number in
 /// `[0, MAX_PROBE_SETTLE]`.
@@ -70,9 +99,8 @@ pub struct RewardOptions {
     /// help stops, so the probe measures what the learner keeps; with 0 the probe is the learner as it is,
     /// and a slacking learner's probe worsens during help and recovers only at the test trials. The episode's
     /// sum is `(P_0 - retention) / error_ref` either way. Costs `probe_settle + 1` extra trials per step.
-    /// Default [`DEFAULT_PROBE_SETTLE`] (absent in a state saved before the option existed: 0, the probe
-    /// that state's episode ran).
-    #[serde(default)]
+    /// Default [`DEFAULT_PROBE_SETTLE`] (but 0 where a saved episode lacks it: see [`Reward`]).
+    #[serde(default = "default_probe_settle")]
     pub probe_settle: u32,
 }
 
@@ -103,7 +131,7 @@ impl RewardOptions {
     /// the same `probe_settle` where the mode probes (a restored episode must continue as it was saved).
     pub fn pays_as(&self, other: &Self) -> bool {
         self.mode == other.mode
-            && self.assist_cost.to_bits() == other.assist_cost.to_bits()
+            && self.assist_cost == other.assist_cost
             && (!self.needs_probe() || self.probe_settle == other.probe_settle)
     }
 
@@ -176,8 +204,9 @@ pub struct Reward {
     running: Option<f64>,
     baseline: (f64, usize, bool),
     test: (f64, usize),
-    /// The settings (absent in states saved before the option existed: the default).
-    #[serde(default)]
+    /// The settings (absent in states saved before the option existed: the default; within them, an absent
+    /// `probe_settle` is 0, the probe such a state ran).
+    #[serde(default, deserialize_with = "saved_options")]
     options: RewardOptions,
     /// The last probe error, m (progress mode).
     #[serde(default)]

@@ -14,6 +14,7 @@ use crate::rng::Purpose;
 use crate::target_hitting::config::{Skill, TaskConfig, TRAINING_TARGET};
 use crate::target_hitting::manipulandum::PidGains;
 use crate::target_hitting::trial::{Teaching, TrialResult, TrialRunner, TrialSettings};
+use crate::target_hitting::MinJerkReference;
 use crate::{positive, Result};
 
 /// Everything that defines a target-hitting coaching environment.
@@ -99,9 +100,11 @@ impl TargetHittingEnv {
         let dt = config.task.dt_s;
         let mut primitive_v = vec![0.0; primitive.sample_count(dt)];
         primitive.fill_velocity(dt, &mut primitive_v);
+        // The longest trial: at c_min, or at the probe's c = 1 if that is slower.
+        let c_slowest = config.space.c_min.min(1.0);
         let longest = TrialSettings {
-            c: config.space.c_min,
-            duration_s: desired.t_f_s / config.space.c_min,
+            c: c_slowest,
+            duration_s: desired.t_f_s / c_slowest,
         };
         let samples = TrialRunner::new(&config.task, &longest)?.samples();
         Ok(Self {
@@ -171,7 +174,8 @@ impl TargetHittingEnv {
 
     /// The probe error of `learner`, m: e_p of a noise-free unassisted trial at `c = 1` run on a copy (the
     /// learner learns nothing from it), after the copy has practised `probe_settle` such trials and learned
-    /// from them (learning draws from the `(seed, index, trial)` probe stream); `None` without a wall hit.
+    /// from them (learning draws from the `(seed, index, trial)` probe stream); `None` without a wall hit or for
+    /// a trial that fails (the reward counts either as a miss).
     fn probe(
         &mut self,
         learner: &TargetHittingLearner,
@@ -191,6 +195,7 @@ impl TargetHittingEnv {
                 &mut copy,
                 &plan,
                 unassisted,
+                None,
                 &mut learning,
                 &mut self.velocity,
             )
@@ -256,12 +261,17 @@ impl Env for TargetHittingEnv {
         let d = cfg.desired;
         let mut rng = ep.stream(Purpose::Trial);
         let plan = ep.learner.plan(c, &mut rng);
+        let teaching = teaching(cfg, &self.desired, alpha, c)?;
         let (result, at_contact, n) = practise(
             cfg,
             &self.desired,
             &mut ep.learner,
             &plan,
             Action { alpha, c },
+            teaching.as_ref().map(|(reference, gains)| Teaching {
+                reference,
+                gains: *gains,
+            }),
             &mut rng,
             &mut self.velocity,
         )?;
@@ -285,8 +295,9 @@ impl Env for TargetHittingEnv {
             ticks: result.samples,
         });
         if let Some(r) = &mut self.scenes {
-            let taught = self.desired.taught(c)?;
-            let teaching = (alpha > 0.0).then(|| (&taught, cfg.teaching_gains.at_assist(alpha)));
+            let teaching = teaching
+                .as_ref()
+                .map(|(reference, gains)| (reference, *gains));
             r.finish(&cfg.task, c, teaching, v, &result, &info)?;
         }
         let (learner, key, trial) = (ep.learner, ep.key(), ep.trial + 1);
@@ -299,16 +310,36 @@ impl Env for TargetHittingEnv {
     }
 }
 
-/// One target-hitting trial of `learner` with `plan` under `action`, and what the learner learns from it
-/// (from `rng`); `velocity` receives the hand's velocity per sample. Returns the trial, the hand's state at
-/// contact `[t_c, theta, v]` and the number of samples. The one home of a trial's run-then-learn, for
-/// [`TargetHittingEnv`]'s steps and its probe's practice.
+/// What the manipulandum teaches under `alpha` at time scale `c`: the reference taught at `c`
+/// ([`Desired::taught`]) and the gains at that assist ratio; `None` without assistance.
+fn teaching(
+    cfg: &TargetHittingEnvConfig,
+    desired: &Desired,
+    alpha: f64,
+    c: f64,
+) -> Result<Option<(MinJerkReference, PidGains)>> {
+    if alpha > 0.0 {
+        Ok(Some((
+            desired.taught(c)?,
+            cfg.teaching_gains.at_assist(alpha),
+        )))
+    } else {
+        Ok(None)
+    }
+}
+
+/// One target-hitting trial of `learner` with `plan` under `action` (taught by `teaching`, [`teaching`]'s), and
+/// what the learner learns from it (from `rng`); `velocity` receives the hand's velocity per sample. Returns
+/// the trial, the hand's state at contact `[t_c, theta, v]` and the number of samples. The one home of a
+/// trial's run-then-learn, for [`TargetHittingEnv`]'s steps and its probe's practice.
+#[allow(clippy::too_many_arguments)]
 fn practise(
     cfg: &TargetHittingEnvConfig,
     desired: &Desired,
     learner: &mut TargetHittingLearner,
     plan: &Plan<FEATURES>,
     action: Action,
+    teaching: Option<Teaching<'_>>,
     rng: &mut crate::rng::Rng,
     velocity: &mut [f64],
 ) -> Result<(TrialResult, Option<[f64; 3]>, usize)> {
@@ -325,11 +356,6 @@ fn practise(
         hand_plan(cfg.desired, desired.t_c_s, desired.t_f_s, plan, c)?,
         hand_share(learner, alpha),
     )?;
-    let taught = desired.taught(c)?;
-    let teaching = (alpha > 0.0).then_some(Teaching {
-        reference: &taught,
-        gains: cfg.teaching_gains.at_assist(alpha),
-    });
     let n = runner.samples();
     let result = runner.run(&mut hand, teaching, Some(&mut velocity[..n]))?;
     let at_contact = result
