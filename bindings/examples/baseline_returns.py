@@ -8,7 +8,8 @@ each seed, one paper-protocol session each, under every reward mode; writes the 
 (``bindings/python/coachgym/_baseline_returns.py``: each env's ``reward_threshold`` is its best baseline's
 mean under the default reward) and prints it as Markdown, with the same measure on the out-of-sample seeds
 beside it (``--check-seeds``; not used for the thresholds). ``--modes`` recomputes only those reward modes and
-keeps the others' rows from the published table (which must have the same seeds and learners).
+keeps the others' rows from the published table (which must have the same seeds, learners and
+``--probe-settle``).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import pathlib
 import pprint
 import time
 
+from coachgym import DEFAULT_PROBE_SETTLE
 from coachgym.scores import _TASKS, TABLE as PUBLISHED, baseline_returns
 
 MODES = ["retention", "progress"]
@@ -32,7 +34,7 @@ def main() -> None:
     ap.add_argument("--threads", type=int, default=0)
     ap.add_argument("--no-write", action="store_true", help="print only")
     ap.add_argument("--modes", nargs="+", choices=MODES, default=MODES, help="reward modes to recompute")
-    ap.add_argument("--probe-settle", type=int, default=10, help="the progress rows' probe_settle")
+    ap.add_argument("--probe-settle", type=int, default=DEFAULT_PROBE_SETTLE, help="the progress rows' probe_settle")
     a = ap.parse_args()
     kept = [m for m in MODES if m not in a.modes]
     published = (PUBLISHED["seeds"], PUBLISHED["learners"], PUBLISHED.get("probe_settle", 0))
@@ -52,9 +54,10 @@ def main() -> None:
             if mode not in a.modes:
                 table["returns"][env_id][mode] = PUBLISHED["returns"][env_id][mode]
                 continue
-            rows = baseline_returns(env_id, seeds=a.seeds, learners=a.learners, reward=mode, probe_settle=a.probe_settle, threads=a.threads)
+            run = {"learners": a.learners, "reward": mode, "probe_settle": a.probe_settle, "threads": a.threads}
+            rows = baseline_returns(env_id, seeds=a.seeds, **run)
             check = (
-                baseline_returns(env_id, seeds=a.check_seeds, learners=a.learners, reward=mode, probe_settle=a.probe_settle, threads=a.threads)
+                baseline_returns(env_id, seeds=a.check_seeds, **run)
                 if a.check_seeds
                 else [None] * len(rows)
             )

@@ -40,7 +40,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--env-id", default="coachgym/BallReturn-v0", choices=coachgym.ENV_IDS)
     p.add_argument("--reward", default="progress", help='env reward ("progress" or "retention")')
     p.add_argument("--assist-cost", type=float, default=0.0)
-    p.add_argument("--probe-settle", type=int, default=10,
+    p.add_argument("--probe-settle", type=int, default=coachgym.DEFAULT_PROBE_SETTLE,
                    help="practice trials before each progress probe (the env's probe_settle; 0: the old probe)")
     p.add_argument("--seed", type=int, default=1, help="seed of the network's initialisation and sampling")
     p.add_argument("--total-timesteps", type=int, default=200_000)

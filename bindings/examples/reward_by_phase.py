@@ -28,7 +28,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--seed", type=int, default=11, help="population seed of the learners")
     p.add_argument("--learners", type=int, default=64, help="learners 0..N of --seed")
     p.add_argument("--threads", type=int, default=0, help="env threads (0: one per core)")
-    p.add_argument("--probe-settle", type=int, default=10, help="the env's probe_settle (0: the old probe)")
+    p.add_argument("--probe-settle", type=int, default=coachgym.DEFAULT_PROBE_SETTLE, help="the env's probe_settle (0: the old probe)")
     return p.parse_args(argv)
 
 

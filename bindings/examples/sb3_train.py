@@ -57,7 +57,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
                    help="SAC only: start the policy near (alpha, c = 1) (its output bias set to that action, "
                         "squashed to 0.995 of the box, its weights scaled by 0.01); default: the box's middle")
     p.add_argument("--threads", type=int, default=1, help="torch and env threads (0: env uses one per core)")
-    p.add_argument("--probe-settle", type=int, default=10,
+    p.add_argument("--probe-settle", type=int, default=coachgym.DEFAULT_PROBE_SETTLE,
                    help="the training env's probe_settle (0: the former probe; evaluation's paired differences "
                         "are retention gains whatever the probe)")
     p.add_argument("--eval-seed", type=int, default=11, help="held-out population seed (never 1-3)")

@@ -27,7 +27,7 @@ pub struct PyEnv {
 #[pymethods]
 impl PyEnv {
     /// `Env(task, preset="novice", protocol=None, population=None, reward="retention", assist_cost=0.0,
-    /// probe_settle=10, render=False)`: `task` is `"ball-return"` or `"target-hitting"`, `protocol` a list of
+    /// probe_settle=DEFAULT_PROBE_SETTLE, render=False)`: `task` is `"ball-return"` or `"target-hitting"`, `protocol` a list of
     /// `(kind, trials)` with kind `"unassisted"`, `"coached"` or `"test"` (default the task's paper's),
     /// `population` a population file's path or JSON text, `reward` `"retention"` or `"progress"`,
     /// `assist_cost` the cost per unit of `alpha` on coached trials (>= 0), `probe_settle` the practice trials
@@ -35,7 +35,8 @@ impl PyEnv {
     #[new]
     #[allow(clippy::too_many_arguments)]
     #[pyo3(signature = (task, preset = "novice", protocol = None, population = None, reward = "retention",
-                        assist_cost = 0.0, probe_settle = 10, render = false))]
+                        assist_cost = 0.0,
+                        probe_settle = coachgym_env::session::DEFAULT_PROBE_SETTLE as i64, render = false))]
     fn new(
         task: &str,
         preset: &str,

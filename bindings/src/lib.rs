@@ -101,6 +101,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(env_doc, m)?)?;
     let py = m.py();
     m.add("OBS_DIM", OBS_DIM)?;
+    m.add(
+        "DEFAULT_PROBE_SETTLE",
+        coachgym_env::session::DEFAULT_PROBE_SETTLE,
+    )?;
     m.add("OBS_NAMES", PyTuple::new(py, OBS_NAMES)?)?;
     m.add("OBS_DOC", OBS_DOC)?;
     m.add("INFO_DOC", TrialInfo::FIELD_DOC)?;

@@ -13,7 +13,8 @@ use pyo3::types::PyDict;
 /// `mean` and `se` (mean episode return and its standard error), `episodes`.
 #[pyfunction(name = "baseline_returns")]
 #[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (task, seeds, learners, reward = "retention", assist_cost = 0.0, probe_settle = 10,
+#[pyo3(signature = (task, seeds, learners, reward = "retention", assist_cost = 0.0,
+                    probe_settle = coachgym_env::session::DEFAULT_PROBE_SETTLE as i64,
                     threads = 0))]
 pub fn py_baseline_returns<'py>(
     py: Python<'py>,

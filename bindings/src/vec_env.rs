@@ -27,13 +27,14 @@ type StepResult<'py> = (
 impl PyVecEnv {
     /// `VecEnv(num_envs, task, preset="novice", protocol=None, max_episode_steps=None,
     /// autoreset_mode="next-step", unit_actions=False, threads=0, population=None, reward="retention",
-    /// assist_cost=0.0, probe_settle=10)`; `threads=0` uses one thread per core, at most one per
+    /// assist_cost=0.0, probe_settle=DEFAULT_PROBE_SETTLE)`; `threads=0` uses one thread per core, at most one per
     /// sub-environment; `population` is a population file's path or JSON text; `reward`, `assist_cost` and
     /// `probe_settle` as `Env`'s.
     #[new]
     #[pyo3(signature = (num_envs, task, preset = "novice", protocol = None, max_episode_steps = None,
                         autoreset_mode = "next-step", unit_actions = false, threads = 0, population = None,
-                        reward = "retention", assist_cost = 0.0, probe_settle = 10))]
+                        reward = "retention", assist_cost = 0.0,
+                        probe_settle = coachgym_env::session::DEFAULT_PROBE_SETTLE as i64))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         num_envs: usize,

@@ -7,6 +7,7 @@
 """
 
 from coachgym._core import (
+    DEFAULT_PROBE_SETTLE,
     OBS_DIM,
     OBS_NAMES,
     POLICY_FORMAT,
@@ -32,6 +33,7 @@ register_envs()
 ENV_IDS = [env_id for env_id, *_ in ENVS]
 
 __all__ = [
+    "DEFAULT_PROBE_SETTLE",
     "ENV_IDS",
     "OBS_DIM",
     "OBS_NAMES",

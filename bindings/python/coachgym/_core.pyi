@@ -7,6 +7,7 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "DEFAULT_PROBE_SETTLE",
     "OBS_DIM",
     "INFO_DOC",
     "OBS_DOC",
@@ -50,6 +51,7 @@ __all__ = [
 ]
 
 OBS_DIM: Final[int]
+DEFAULT_PROBE_SETTLE: Final[int]
 OBS_NAMES: Final[tuple[str, ...]]
 OBS_DOC: Final[str]
 INFO_DOC: Final[str]
@@ -97,7 +99,7 @@ class Env:
         population: str | None = None,
         reward: str = "retention",
         assist_cost: float = 0.0,
-        probe_settle: int = 10,
+        probe_settle: int = ...,
         render: bool = False,
     ) -> Self: ...
     @property
@@ -152,7 +154,7 @@ class VecEnv:
         population: str | None = None,
         reward: str = "retention",
         assist_cost: float = 0.0,
-        probe_settle: int = 10,
+        probe_settle: int = ...,
     ) -> Self: ...
     @property
     def num_envs(self) -> int: ...
@@ -236,7 +238,7 @@ def baseline_returns(
     learners: int,
     reward: str = "retention",
     assist_cost: float = 0.0,
-    probe_settle: int = 10,
+    probe_settle: int = ...,
     threads: int = 0,
 ) -> list[dict[str, Any]]:
     """Every default-sweep baseline's mean episode return on ``task`` (``coach::returns``)."""

@@ -50,7 +50,7 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
             over ``error_ref``). See the class docs' reward rows.
         assist_cost: cost per unit of ``alpha`` on each coached trial (>= 0, default 0): the reward adds
             ``-assist_cost * alpha``.
-        probe_settle: ``"progress"`` only: practice trials (0-100, default 10) that the copy of the learner
+        probe_settle: ``"progress"`` only: practice trials (0-100, default ``DEFAULT_PROBE_SETTLE``, 10) that the copy of the learner
             runs unassisted and learns from before each probe, so that what help changes only while it is
             given (a slacking learner's effort, its fast process) settles as it would once help stops and the
             probe measures what the learner keeps. 0 probes the learner as it is. Each step then runs
@@ -72,7 +72,7 @@ class CoachEnv(gym.Env[np.ndarray, np.ndarray]):
         population: PopulationArg = None,
         reward: str = "retention",
         assist_cost: float = 0.0,
-        probe_settle: int = 10,
+        probe_settle: int = _core.DEFAULT_PROBE_SETTLE,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise _core.InvalidArgumentError(

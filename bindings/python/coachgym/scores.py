@@ -27,7 +27,7 @@ def baseline_returns(
     learners: int = 100,
     reward: str = "retention",
     assist_cost: float = 0.0,
-    probe_settle: int = 10,
+    probe_settle: int = _core.DEFAULT_PROBE_SETTLE,
     threads: int = 0,
 ) -> list[dict[str, Any]]:
     """Runs every default-sweep baseline of ``env_id``'s task (novice learners, paper protocol) on learners

@@ -64,7 +64,7 @@ class CoachVectorEnv(VectorEnv):
         population: PopulationArg = None,
         reward: str = "retention",
         assist_cost: float = 0.0,
-        probe_settle: int = 10,
+        probe_settle: int = _core.DEFAULT_PROBE_SETTLE,
     ) -> None:
         if render_mode is not None:
             raise _core.InvalidArgumentError(

@@ -156,15 +156,13 @@ impl BallReturnEnv {
         let mut camera = crate::rng::stream(seed, index, trial as u64, Purpose::Probe);
         let mut learning = crate::rng::stream(seed, index, trial as u64, Purpose::ProbeLearning);
         let mut copy = *learner;
-        for k in 0..=self.config.reward.probe_settle {
+        let mut last = None;
+        for _ in 0..=self.config.reward.probe_settle {
             let plan = copy.noise_free_plan();
             let rngs = [&mut camera, &mut learning];
-            let out = practise(&task, &cond, &mut copy, &plan, 0.0, rngs, &mut []).ok()?;
-            if k == self.config.reward.probe_settle {
-                return out.error_m();
-            }
+            last = Some(practise(&task, &cond, &mut copy, &plan, 0.0, rngs, &mut []).ok()?);
         }
-        None
+        last?.error_m()
     }
 
     /// Replaces the episode in progress (a restored state, checked by `state.rs`).

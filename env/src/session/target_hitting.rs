@@ -186,7 +186,8 @@ impl TargetHittingEnv {
         let mut learning = crate::rng::stream(seed, index, trial as u64, Purpose::ProbeLearning);
         let mut copy = *learner;
         let unassisted = Action { alpha: 0.0, c: 1.0 };
-        for k in 0..=self.config.reward.probe_settle {
+        let mut last = None;
+        for _ in 0..=self.config.reward.probe_settle {
             let plan = copy.noise_free_plan();
             let (cfg, desired) = (&self.config, &self.desired);
             let (result, _, _) = practise(
@@ -200,11 +201,9 @@ impl TargetHittingEnv {
                 &mut self.velocity,
             )
             .ok()?;
-            if k == self.config.reward.probe_settle {
-                return result.outcome.e_p_m();
-            }
+            last = Some(result);
         }
-        None
+        last?.outcome.e_p_m()
     }
 
     /// Replaces the episode in progress (a restored state, checked by `state.rs`).
